@@ -415,13 +415,14 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
         rejected_last = false;
         h = (h * factor).min(s.max_step);
         let frac = (t - span.t0) / (span.t_end - span.t0);
-        if frac - last_progress >= 0.01 {
+        let report = frac - last_progress >= 0.01;
+        if report {
             observer.progress(frac);
             last_progress = frac;
-            if observer.cancelled() {
-                status = Status::Cancelled { t };
-                break;
-            }
+        }
+        if (report || attempts % super::fixed::CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+            status = Status::Cancelled { t };
+            break;
         }
     }
     Outcome {

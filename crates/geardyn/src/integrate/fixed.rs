@@ -2,6 +2,13 @@
 use super::{find_divergence, Observer, Outcome, Span, Stats, Status};
 use crate::system::OdeSystem;
 
+/// Steps between two stop requests ([`Observer::cancelled`]) besides the
+/// ~100 progress reports of a run, so that a long run (hours of simulated
+/// time in 1 % chunks of minutes) stops within a fraction of a second of a
+/// request, e.g. Ctrl-C in Python. A counter test and a virtual call: no
+/// allocation, and the numbers do not change unless the run is stopped.
+pub(super) const CANCEL_POLL_STEPS: u64 = 2048;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Scheme {
     Euler,
@@ -162,12 +169,13 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         std::mem::swap(&mut x, &mut x_new);
         std::mem::swap(&mut f, &mut f_new);
         t = t_next;
-        if (k + 1) % progress_every == 0 {
+        let report = (k + 1) % progress_every == 0;
+        if report {
             observer.progress((t - span.t0) / (span.t_end - span.t0));
-            if observer.cancelled() {
-                status = Status::Cancelled { t };
-                break;
-            }
+        }
+        if (report || (k + 1) % CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+            status = Status::Cancelled { t };
+            break;
         }
     }
     Outcome {

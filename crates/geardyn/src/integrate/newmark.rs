@@ -370,12 +370,13 @@ pub fn newmark_integrate<S: StructuralSystem + ?Sized>(
         std::mem::swap(&mut w.a, &mut w.a1);
         std::mem::swap(&mut w.f_old, &mut w.f1);
         t = t1;
-        if (k + 1) % progress_every == 0 {
+        let report = (k + 1) % progress_every == 0;
+        if report {
             observer.progress((t - span.t0) / (span.t_end - span.t0));
-            if observer.cancelled() {
-                status = Status::Cancelled { t };
-                break;
-            }
+        }
+        if (report || (k + 1) % super::fixed::CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+            status = Status::Cancelled { t };
+            break;
         }
     }
     let mut state = w.q.clone();
