@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
-    _geardyn,
+    geardyn,
     InputError,
     PyValueError,
     "Bad input: a field out of range, a malformed scenario, an unknown model or analysis.\n\n\
@@ -18,7 +18,7 @@ pyo3::create_exception!(
 );
 
 pyo3::create_exception!(
-    _geardyn,
+    geardyn,
     RunError,
     PyRuntimeError,
     "A simulation that did not complete (diverged, step limit, step size too small,\n\
@@ -31,7 +31,7 @@ pyo3::create_exception!(
 );
 
 pyo3::create_exception!(
-    _geardyn,
+    geardyn,
     InternalError,
     PyRuntimeError,
     "A bug in geardyn: a Rust panic caught at the boundary (the interpreter keeps running).\n\

@@ -233,7 +233,7 @@ def prop_mech_modes(s, r):
     assert np.all(np.diff(f) >= 0)
     # mesh frequency z_1 n / 60 of the first stage at the reference speed
     z1 = d["element"][0]["gear_1"]["teeth"]
-    assert r.mesh_frequencies_hz[0] == pytest.approx(z1 * d["mechanism"]["reference_speed_rpm"] / 60, rel=1e-12)
+    assert r.mesh_frequencies_hz[0].value == pytest.approx(z1 * d["mechanism"]["reference_speed_rpm"] / 60, rel=1e-12)
 
 
 def prop_mech_time(s, r):

@@ -60,7 +60,7 @@ def test_set_in_place_and_with_overrides_new():
     assert s != t and s.copy() == s
     # numpy scalars and arrays are accepted
     u = geardyn.example("roller-screw").with_overrides(
-        {"clearance_sweep.half_clearances_um": np.array([10.0, 20.0]), "run.duration": np.float64(0.1)}
+        {"clearance_sweep.half_clearances_um": np.array([10.0, 20.0]), "run.duration": np.float64(0.2)}
     )
     assert u.to_dict()["clearance_sweep"]["half_clearances_um"] == [10.0, 20.0]
     u.validate()
@@ -100,7 +100,8 @@ def test_spectrum_of_a_sinusoid_reads_its_amplitude():
         f, a = r.tables["spectrum"]["frequency_hz"], r.tables["spectrum"]["amplitude"]
         assert f[k] == pytest.approx(k * fs / n, rel=1e-12)
         assert a[k] == pytest.approx(amp, rel=1e-9 if window == "rectangular" else 1e-3)
-        assert r.dominant.frequency_hz == pytest.approx(50.0, abs=1e-6)
+        # interpolated line (within a hundredth of a bin of 50 Hz)
+        assert r.dominant.frequency_hz == pytest.approx(50.0, abs=0.01)
     assert r.features.rms == pytest.approx(amp / math.sqrt(2), rel=1e-9)
     r = geardyn.spectrum(list(x), fs, mesh_hz=25.0)
     assert r.peaks[0].order == pytest.approx(2.0, abs=1e-6)
@@ -134,8 +135,18 @@ def test_reproduce_spur_pair_returns_rows_and_results():
     same(sec.results["spectrum"].summary, geardyn.spur_pair.spectrum().summary)
 
 
-def test_identify_from_data_runs_the_measured_path():
-    # The simulated record of the default scenario, fed back as "measured" data:
-    # the identification then has no truth, and says so.
+def test_identify_from_measured_data():
+    # The simulated record of the default scenario (seed 000 Table 2, 40 dB noise),
+    # fed back as measured data: the measured path has no truth of its own, so
+    # its estimates are checked against the simulated run's truth (within 10 %).
     sim = geardyn.apvsa.identify(filters="ukf")
     assert sim.max_rel_error < 0.1
+    data = sim.tables["data"]
+    assert set(geardyn.apvsa.IDENTIFY_COLUMNS) <= set(data)
+    meas = geardyn.apvsa.identify(data=data, filters=["ukf"])
+    assert meas.data == "measured" and meas.max_rel_error is None
+    assert meas.samples == sim.samples
+    for stage in ("ring_planet", "sun_planet"):
+        truth = {e.name: e.truth for e in sim.runs[0][stage].estimates}
+        for e in meas.runs[0][stage].estimates:
+            assert e.estimated == pytest.approx(truth[e.name], rel=0.1), (stage, e.name)

@@ -67,7 +67,7 @@ def test_tutorial_modes_and_time_from_python_equal_the_file():
     f = np.array([m.frequency_hz for m in b.modes])
     assert np.all(np.diff(f) >= 0)
     # mesh frequency z_1 n / 60 = 23 · 3000 / 60 = 1150 Hz (docs/mechanisms.md §2)
-    assert b.mesh_frequencies_hz[0] == pytest.approx(1150.0, rel=1e-12)
+    assert b.mesh_frequencies_hz[0].value == pytest.approx(1150.0, rel=1e-12)
     short = {"run.duration_s": 0.01, "run.steady_from_s": 0.005}
     ta, tb = geardyn.mechanism.time(from_file, short), built.time(short)
     same(ta.summary, tb.summary)
