@@ -185,3 +185,77 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         state: x,
     }
 }
+
+#[cfg(test)]
+mod cancel_poll_tests {
+    use super::CANCEL_POLL_STEPS;
+    use crate::integrate::{
+        integrate, solve, DormandPrince, Method, Newmark, Observer, Span, Status,
+    };
+    use crate::reference::ForcedOscillator;
+    use crate::system::FirstOrder;
+    use std::cell::Cell;
+
+    /// Asks to stop at the first poll and counts the polls.
+    struct StopAtOnce {
+        polls: Cell<u64>,
+        progress: u64,
+    }
+
+    impl Observer for StopAtOnce {
+        fn observe(&mut self, _t: f64, _outputs: &[f64]) {}
+        fn progress(&mut self, _fraction: f64) {
+            self.progress += 1;
+        }
+        fn cancelled(&self) -> bool {
+            self.polls.set(self.polls.get() + 1);
+            true
+        }
+    }
+
+    #[test]
+    fn a_stop_request_is_seen_within_the_poll_interval_not_only_at_1_percent() {
+        // 10^6 fixed steps: the first 1 % report is at step 10 000, the first
+        // poll at step 2048, where the run must stop (t = 2048 h exactly as
+        // the integrator computes it).
+        let osc = ForcedOscillator::standard();
+        let sys = FirstOrder::new(osc).unwrap();
+        let h = 1e-6;
+        let span = Span::new(0.0, 1.0, 1e-3);
+        for m in [Method::Euler { step: h }, Method::Rk4 { step: h }] {
+            let mut obs = StopAtOnce {
+                polls: Cell::new(0),
+                progress: 0,
+            };
+            let out = integrate(&sys, &m, &[0.01, 0.0], &span, &mut obs).unwrap();
+            assert_eq!(
+                out.status,
+                Status::Cancelled {
+                    t: CANCEL_POLL_STEPS as f64 * h
+                }
+            );
+            assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        }
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let nm = Method::Newmark(Newmark::average_acceleration(h));
+        let out = solve(&osc, &nm, &[0.01], &[0.0], &span, &mut obs).unwrap();
+        assert!(matches!(out.status, Status::Cancelled { t } if (t - CANCEL_POLL_STEPS as f64 * h).abs() < 1e-12));
+        assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        // Dormand–Prince: stopped after at most 2048 attempts, long before 1 %.
+        let dp = Method::DormandPrince(DormandPrince {
+            max_step: 1e-5,
+            ..DormandPrince::default()
+        });
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let out = integrate(&sys, &dp, &[0.01, 0.0], &Span::new(0.0, 100.0, 1.0), &mut obs).unwrap();
+        assert!(matches!(out.status, Status::Cancelled { .. }));
+        assert!(out.stats.steps + out.stats.rejected_steps <= CANCEL_POLL_STEPS);
+        assert_eq!(obs.polls.get(), 1);
+    }
+}
