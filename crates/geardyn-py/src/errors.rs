@@ -109,11 +109,7 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Runs `f` without the GIL, turning a panic into [`InternalError`].
-pub fn detached<T: Send>(
-    py: Python<'_>,
-    what: &str,
-    f: impl FnOnce() -> T + Send,
-) -> PyResult<T> {
+pub fn detached<T: Send>(py: Python<'_>, what: &str, f: impl FnOnce() -> T + Send) -> PyResult<T> {
     py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)))
         .map_err(|p| {
             InternalError::new_err(format!(

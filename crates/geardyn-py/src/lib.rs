@@ -91,7 +91,10 @@ fn spectrum<'py>(
                 "window = {window:?} is not supported: one of rectangular, hann, hamming, blackman, flat-top"
             ))
         })?;
-    let x: Vec<f64> = x.as_slice().map(<[f64]>::to_vec).unwrap_or_else(|_| x.as_array().to_vec());
+    let x: Vec<f64> = x
+        .as_slice()
+        .map(<[f64]>::to_vec)
+        .unwrap_or_else(|_| x.as_array().to_vec());
     let settings = geardyn::analysis::signal::SpectrumSettings {
         sample_rate_hz,
         window,
@@ -164,8 +167,7 @@ fn apvsa_identify<'py>(
         .collect::<PyResult<Vec<_>>>()?;
     let record = match data {
         Some(cols) => Some(
-            geardyn::analysis::apvsa::identification_data(cols, label)
-                .map_err(|e| to_py(py, e))?,
+            geardyn::analysis::apvsa::identification_data(cols, label).map_err(|e| to_py(py, e))?,
         ),
         None => None,
     };
@@ -211,12 +213,13 @@ fn reproduce<'py>(py: Python<'py>, target: &str) -> PyResult<Bound<'py, PyList>>
         }
         let (section, results): (rp::Section, Named) =
             run_monitored(py, &format!("reproduce {id}"), |m| {
-                let with = |model: &'static str, pairs: Vec<(&'static str, &dyn AnalysisResult)>| {
-                    pairs
-                        .into_iter()
-                        .map(|(n, r)| (model, n, Raw::of(r)))
-                        .collect::<Named>()
-                };
+                let with =
+                    |model: &'static str, pairs: Vec<(&'static str, &dyn AnalysisResult)>| {
+                        pairs
+                            .into_iter()
+                            .map(|(n, r)| (model, n, Raw::of(r)))
+                            .collect::<Named>()
+                    };
                 Ok(match id {
                     "spur-pair" => {
                         let (s, r) = rp::spur_pair(m)?;

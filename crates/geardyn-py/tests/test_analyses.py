@@ -177,7 +177,15 @@ def prop_planetary_modes(s, r):
 
 
 def prop_planetary_time(s, r):
-    assert r.speed_rpm == s.to_dict()["input"]["speed_rpm"] if "input" in s.to_dict() else True
+    # ring fixed, sun in, carrier out (seed 001 Table 3): n_c = n_s z_s / (z_s + z_r) per
+    # stage, mesh frequency f_m = z_r n_c / 60 (the planets pass the fixed ring)
+    d = s.to_dict()
+    n = d["speed_rpm"]
+    assert r.speed_rpm == n
+    for k, st in enumerate(d["stage"]):
+        n = n * st["sun_teeth"] / (st["sun_teeth"] + st["ring_teeth"])
+        assert r.mesh_hz[k] == pytest.approx(st["ring_teeth"] * n / 60, rel=1e-12)
+    assert r.output_speed_rpm == pytest.approx(n, rel=1e-12)
     for name, table in r.tables.items():
         if "t" in table:
             assert np.all(np.diff(table["t"]) > 0), name
@@ -206,8 +214,18 @@ def prop_screw_vibration(s, r):
 
 
 def prop_screw_clearance(s, r):
-    n = len(s.to_dict()["clearance_sweep"]["half_clearances_um"])
-    assert len(r.steady) == n and len(r.reversing) == n
+    b = s.to_dict()["clearance_sweep"]["half_clearances_um"]
+    assert [c.half_clearance_um for c in r.steady.cases] == b
+    assert [c.half_clearance_um for c in r.reversing.cases] == b
+    # steady load (seed §5.3): the loaded flanks never separate, so the clearance does not matter
+    assert all(c.open_thread_fraction == 0.0 for c in r.steady.cases)
+    a = [c.accel_max - c.accel_min for c in r.steady.cases]
+    assert a[-1] == pytest.approx(a[0], rel=1e-6)
+    # reversing load: the threads open, more and with harder impacts the larger the clearance
+    rev = r.reversing.cases
+    assert all(c.open_thread_fraction > 0.0 for c in rev)
+    assert rev[-1].open_thread_fraction > rev[0].open_thread_fraction
+    assert rev[-1].accel_max - rev[-1].accel_min > rev[0].accel_max - rev[0].accel_min
 
 
 def prop_screw_fault(s, r):

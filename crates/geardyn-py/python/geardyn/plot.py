@@ -83,7 +83,8 @@ def spectrum(
     ax = _axes(ax)
     if result is not None:
         t = _table(result, "spectrum")
-        f, a = t["frequency_hz"], t["amplitude"]
+        f = t["frequency_hz"]
+        a = t[next(c for c in t if c != "frequency_hz")]  # `amplitude` or `<signal>_amplitude`
         if mesh_hz is None:
             mesh_hz = result.get("mesh_frequency_hz") or result.get("reference_hz")
     else:

@@ -242,7 +242,9 @@ mod cancel_poll_tests {
         };
         let nm = Method::Newmark(Newmark::average_acceleration(h));
         let out = solve(&osc, &nm, &[0.01], &[0.0], &span, &mut obs).unwrap();
-        assert!(matches!(out.status, Status::Cancelled { t } if (t - CANCEL_POLL_STEPS as f64 * h).abs() < 1e-12));
+        assert!(
+            matches!(out.status, Status::Cancelled { t } if (t - CANCEL_POLL_STEPS as f64 * h).abs() < 1e-12)
+        );
         assert_eq!((obs.polls.get(), obs.progress), (1, 0));
         // Dormand–Prince: stopped after at most 2048 attempts, long before 1 %.
         let dp = Method::DormandPrince(DormandPrince {
@@ -253,7 +255,14 @@ mod cancel_poll_tests {
             polls: Cell::new(0),
             progress: 0,
         };
-        let out = integrate(&sys, &dp, &[0.01, 0.0], &Span::new(0.0, 100.0, 1.0), &mut obs).unwrap();
+        let out = integrate(
+            &sys,
+            &dp,
+            &[0.01, 0.0],
+            &Span::new(0.0, 100.0, 1.0),
+            &mut obs,
+        )
+        .unwrap();
         assert!(matches!(out.status, Status::Cancelled { .. }));
         assert!(out.stats.steps + out.stats.rejected_steps <= CANCEL_POLL_STEPS);
         assert_eq!(obs.polls.get(), 1);
