@@ -222,7 +222,7 @@ mod cancel_poll_tests {
         let sys = FirstOrder::new(osc).unwrap();
         let h = 1e-6;
         let span = Span::new(0.0, 1.0, 1e-3);
-        for m in [Method::Euler { step: h }, Method::Rk4 { step: h }] {
+        for m in [Method::ForwardEuler { step: h }, Method::Rk4 { step: h }] {
             let mut obs = StopAtOnce {
                 polls: Cell::new(0),
                 progress: 0,
