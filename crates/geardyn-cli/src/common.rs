@@ -114,7 +114,8 @@ pub fn load_params<T: serde::de::DeserializeOwned>(
     .map_err(input_error)
 }
 
-/// Creates the output folder and checks that it is writable.
+/// Creates the output folder (and registers its staging folder, which also
+/// proves it writable; see [`crate::stage`]).
 pub fn prepare_out_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| {
         input_error(format!(
@@ -122,15 +123,13 @@ pub fn prepare_out_dir(dir: &Path) -> Result<()> {
             dir.display()
         ))
     })?;
-    let probe = dir.join(".geardyn-write-test");
-    std::fs::write(&probe, b"").map_err(|e| {
-        input_error(format!(
-            "output folder {}: not writable: {e}",
+    if !dir.is_dir() {
+        return Err(input_error(format!(
+            "output folder {}: not a folder",
             dir.display()
-        ))
-    })?;
-    let _ = std::fs::remove_file(probe);
-    Ok(())
+        )));
+    }
+    crate::stage::register(dir).map_err(|e| input_error(format!("{e:#}: not writable")))
 }
 
 /// Prepares `--out` when given (before any work, so a bad folder fails fast).

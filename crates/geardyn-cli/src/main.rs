@@ -17,6 +17,7 @@ mod common;
 mod output;
 mod plot;
 mod report;
+mod stage;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -114,7 +115,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
+    stage::install_signal_handlers();
+    let result = run(cli).and_then(|()| stage::commit_all());
+    if result.is_err() {
+        stage::abort_all();
+    }
+    if let Err(e) = result {
         // 2: bad input (nothing was computed); 1: a run that failed, or I/O.
         let code = if e.downcast_ref::<common::InputError>().is_some() {
             2

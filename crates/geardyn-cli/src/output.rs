@@ -4,34 +4,25 @@ use geardyn::table::{Table, Tables};
 use std::io::Write;
 use std::path::Path;
 
-/// A hidden temporary name beside `path`, ending in `.{extension}`, unique
-/// to this process: `dir/.NAME.PID.EXTENSION`.
-pub fn temporary_path(path: &Path, extension: &str) -> std::path::PathBuf {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let stem = path
-        .file_stem()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    dir.join(format!(".{stem}.{}.{extension}", std::process::id()))
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a
-/// rename, so that a reader never sees a half-written file.
+/// Writes `bytes` to `path` through a temporary file (created new with a
+/// random suffix) and a rename, so that a reader never sees a half-written
+/// file. Under an output folder the file goes to its staging folder and
+/// reaches `path` when the command commits its outputs (see [`crate::stage`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = temporary_path(path, "tmp");
-    {
-        let mut f = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.sync_all().ok();
+    let target = crate::stage::resolve(path);
+    let (mut f, tmp) = crate::stage::create_temporary(&target)?;
+    let written = f
+        .write_all(bytes)
+        .with_context(|| format!("cannot write {}", path.display()));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
     }
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
-    Ok(())
+    f.sync_all().ok();
+    std::fs::rename(&tmp, &target).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow::anyhow!("cannot write {}: {e}", path.display())
+    })
 }
 
 /// Writes a table as CSV (a header row, then one row per sample), atomically.

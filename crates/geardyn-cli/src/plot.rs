@@ -162,7 +162,8 @@ pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
     let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
     // The bitmap encoder picks the format from the extension: keep `.png`.
-    let tmp = crate::output::temporary_path(path, "tmp.png");
+    let target = crate::stage::resolve(path);
+    let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
     {
         let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
         root.fill(&WHITE)
@@ -235,7 +236,10 @@ pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
         root.present()
             .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    std::fs::rename(&tmp, &target).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow!("plot {}: {e}", path.display())
+    })?;
     Ok(())
 }
 

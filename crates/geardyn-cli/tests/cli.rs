@@ -319,3 +319,102 @@ fn partial_files_and_set_overrides() {
     let o = geardyn(&["spur-pair", "time", "--set", "mesh.no_such_field=1"]);
     assert_input_error(&o, &["no_such_field"]);
 }
+
+fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+/// A symbolic link planted at an output name is replaced, never written
+/// through; a failed run into a folder that holds a complete set leaves that
+/// set as it was (no mixed set) and no staging folder behind.
+#[cfg(unix)]
+#[test]
+fn outputs_replace_planted_links_and_a_failed_run_keeps_the_old_set() {
+    let dir = tmp("staging");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "precious").unwrap();
+    std::os::unix::fs::symlink(&victim, out.join("time.csv")).unwrap();
+    let short = [
+        "--set",
+        "run.duration=0.004",
+        "--set",
+        "run.steady_state_from=0.002",
+    ];
+    let mut args = vec!["spur-pair", "time", "-o", out.to_str().unwrap()];
+    args.extend(short);
+    let o = geardyn(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    let meta = std::fs::symlink_metadata(out.join("time.csv")).unwrap();
+    assert!(meta.file_type().is_file(), "time.csv is a regular file now");
+    let before: Vec<(String, Vec<u8>)> = names_in(&out)
+        .into_iter()
+        .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
+        .collect();
+    assert!(
+        before.iter().all(|(n, _)| !n.starts_with('.')),
+        "{before:?}"
+    );
+    // The same command with a diverging explicit Euler step (ω_n h ≈ 2, see
+    // `a_diverging_run_exits_1_and_names_time_and_coordinate`).
+    let mut bad = args.clone();
+    bad.extend([
+        "--set",
+        "solver.method=\"euler\"",
+        "--set",
+        "solver.step=5.1e-5",
+        "--set",
+        "mesh.damping_ratio=0.0",
+    ]);
+    let o = geardyn(&bad);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let after: Vec<(String, Vec<u8>)> = names_in(&out)
+        .into_iter()
+        .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
+        .collect();
+    assert_eq!(before, after, "the failed run changed the output folder");
+}
+
+/// SIGINT during a run: exit code 130, and neither a staging folder nor a
+/// temporary file is left in the output folder.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_leaves_no_staging_or_temporary_files() {
+    let dir = tmp("sigint");
+    let out = dir.join("out");
+    // 2 s of the pair at 200 kHz: long enough to be interrupted.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(["spur-pair", "time", "-o", out.to_str().unwrap()])
+        .args([
+            "--set",
+            "run.duration=2.0",
+            "--set",
+            "run.steady_state_from=0.1",
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the staging folder exists (the run has started).
+    let t0 = std::time::Instant::now();
+    while !(out.is_dir()
+        && names_in(&out)
+            .iter()
+            .any(|n| n.starts_with(".geardyn-staging-")))
+    {
+        assert!(t0.elapsed().as_secs() < 60, "no staging folder appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let pid = child.id().to_string();
+    let k = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+    assert!(k.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(names_in(&out), Vec::<String>::new());
+}

@@ -175,6 +175,7 @@ mod tests {
             set: vec![],
         };
         run(Command::Modes { common }).unwrap();
+        crate::stage::commit_all().unwrap();
         for f in ["modes.csv", "summary.json", "frequencies.png"] {
             assert!(dir.join("out").join(f).exists(), "{f}");
         }
