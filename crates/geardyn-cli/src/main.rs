@@ -65,6 +65,9 @@ enum Command {
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         out: PathBuf,
     },
+    /// Parameter studies over any analysis: runs in parallel, shards, resume, a Parquet/CSV table (docs/studies.md).
+    #[command(subcommand)]
+    Study(cmd::study::Command),
     /// Throughput benchmarks of the integrators and models.
     Bench {
         /// Print one JSON document.
@@ -82,6 +85,7 @@ enum ExampleModel {
     MechanismGearbox,
     MechanismRackPinion,
     MechanismPlanetary,
+    Study,
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -95,6 +99,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 ExampleModel::MechanismGearbox => cmd::mechanism::EXAMPLES[0].1,
                 ExampleModel::MechanismRackPinion => cmd::mechanism::EXAMPLES[1].1,
                 ExampleModel::MechanismPlanetary => cmd::mechanism::EXAMPLES[2].1,
+                ExampleModel::Study => cmd::study::EXAMPLE_TOML,
             };
             print!("{text}");
             Ok(())
@@ -108,6 +113,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::MeshStiffness(a) => cmd::roller_screw::run_mesh_stiffness(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Reproduce { target, out } => report::run(target, &out),
+        Command::Study(c) => cmd::study::run(c),
         Command::Bench { json } => bench::run(json),
     }
 }

@@ -258,3 +258,96 @@ pub fn line_plot(
         },
     )
 }
+
+/// A scatter plot of every point of `series` (no decimation: a bifurcation
+/// diagram or a Poincaré map is the cloud itself), markers of `radius`
+/// pixels, to the PNG file `path` (1000 × 600), atomically.
+pub fn scatter_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: Vec<Series>,
+    radius: u32,
+) -> Result<()> {
+    register_font();
+    let finite = |s: &Series| {
+        s.x.iter()
+            .zip(&s.y)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(x, y)| (*x, *y))
+            .collect::<Vec<(f64, f64)>>()
+    };
+    let data: Vec<Vec<(f64, f64)>> = series.iter().map(finite).collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (x, y) in data.iter().flatten() {
+        x0 = x0.min(*x);
+        x1 = x1.max(*x);
+        y0 = y0.min(*y);
+        y1 = y1.max(*y);
+    }
+    if !x0.is_finite() {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    }
+    if x1 <= x0 {
+        let pad = x0.abs().max(1e-12);
+        x0 -= pad;
+        x1 += pad;
+    }
+    if y1 <= y0 {
+        let pad = y0.abs().max(1e-12);
+        y0 -= pad;
+        y1 += pad;
+    }
+    let (px, py) = (0.02 * (x1 - x0), 0.05 * (y1 - y0));
+    let (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
+    let tmp = crate::output::temporary_path(path, "tmp.png");
+    {
+        let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 24))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style(("sans-serif", 15))
+            .y_label_formatter(&|v| tick(*v))
+            .x_label_formatter(&|v| tick(*v))
+            .draw()
+            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+        for (i, (s, d)) in series.iter().zip(&data).enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let r = radius.max(1);
+            chart
+                .draw_series(d.iter().map(|p| Circle::new(*p, r, colour.filled())))
+                .map_err(|e| anyhow!("{e}"))?
+                .label(s.name.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
+        }
+        if series.len() > 1 || series.iter().any(|s| !s.name.is_empty()) {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        root.present()
+            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    Ok(())
+}

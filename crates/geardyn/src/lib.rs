@@ -73,6 +73,7 @@ pub mod reproduce;
 pub mod scenario;
 pub mod signal;
 pub mod stiffness;
+pub mod study;
 pub mod system;
 pub mod table;
 

@@ -1,4 +1,4 @@
-//! `geardyn mechanism <modes|time|sweep> --params FILE.toml [-o DIR] [--json]`:
+//! `geardyn mechanism <modes|time|sweep|bifurcation> --params FILE.toml [-o DIR] [--json]`:
 //! any mechanism written in the model language (`docs/mechanisms.md`). The
 //! command parses, calls the library analysis, serialises and draws.
 use crate::common::{info, input_error, lib_error, out_dir, read_text, Bar, CommonArgs};
@@ -9,6 +9,8 @@ use geardyn::model::mechanism::{
     self, MechanismFile, MechanismModes, MechanismSweep, MechanismTime,
 };
 use geardyn::model::spur_pair::SweepDirection;
+use geardyn::nonlinear::Branch;
+use geardyn::study::bifurcation::MechanismBifurcation;
 use std::path::Path;
 
 /// The default mechanism when `--params` is absent (`geardyn example mechanism-gearbox`).
@@ -34,6 +36,23 @@ pub enum Command {
     Sweep {
         #[command(flatten)]
         common: CommonArgs,
+    },
+    /// Bifurcation diagram over the reference speed [rpm]: Poincaré samples at the mesh period of one mesh on up and down continuation (the mechanism rebuilt at each speed), period, impact regime of that mesh, optional Lyapunov exponent (samples.csv, points.csv, summary.json, plots; docs/nonlinear.md).
+    Bifurcation {
+        #[command(flatten)]
+        common: CommonArgs,
+        /// The mesh whose period is the section period (default: [sweep].mesh, or the only mesh).
+        #[arg(long, value_name = "NAME")]
+        mesh: Option<String>,
+        /// Diagram settings (TOML, the fields of docs/nonlinear.md's BifurcationSettings: start, end [rpm], points, transient_periods, sampled_periods, lyapunov, [period], [integrator]); start/end/points default to the file's [sweep] speed range.
+        #[arg(long, value_name = "FILE.toml")]
+        settings: Option<std::path::PathBuf>,
+        /// Mesh periods of each point's impact pass.
+        #[arg(long, value_name = "N", default_value_t = 50)]
+        impact_periods: usize,
+        /// Speed [rpm] of the Poincaré-map plot (default: the middle of the grid).
+        #[arg(long, value_name = "RPM")]
+        poincare_at: Option<f64>,
     },
 }
 
@@ -76,8 +95,150 @@ pub fn run(cmd: Command) -> Result<()> {
                 emit_json(&r)?;
             }
         }
+        Command::Bifurcation {
+            common,
+            mesh,
+            settings,
+            impact_periods,
+            poincare_at,
+        } => {
+            let (file, label) = load(&common)?;
+            let (settings, mesh) = bifurcation_settings(&file, settings.as_deref(), mesh)?;
+            let dir = out_dir(&common)?;
+            info(format!(
+                "bifurcation over the reference speed {} … {} rpm, {} points per branch, section at the period of mesh {mesh}",
+                settings.start, settings.end, settings.points
+            ));
+            let r = geardyn::study::bifurcation::mechanism_bifurcation(
+                &file,
+                &mesh,
+                &settings,
+                impact_periods,
+            )
+            .map_err(lib_error(&label))?;
+            if let Some(d) = &dir {
+                let grid = settings.grid();
+                let at = poincare_at.unwrap_or(grid[grid.len() / 2]);
+                let at = grid
+                    .iter()
+                    .copied()
+                    .min_by(|a, b| (a - at).abs().total_cmp(&(b - at).abs()))
+                    .unwrap_or(at);
+                write_bifurcation(d, &r, at)?;
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            }
+        }
     }
     Ok(())
+}
+
+/// The diagram settings: `--settings` (any subset of the fields), the
+/// speed range from `[sweep]` where the file does not give one, and the mesh.
+fn bifurcation_settings(
+    file: &MechanismFile,
+    path: Option<&Path>,
+    mesh: Option<String>,
+) -> Result<(geardyn::nonlinear::BifurcationSettings, String)> {
+    let (doc, label) = match path {
+        Some(p) => {
+            let label = p.display().to_string();
+            let text = read_text(p, "bifurcation settings")?;
+            (
+                geardyn::scenario::load::parse_document(&text, &label).map_err(input_error)?,
+                label,
+            )
+        }
+        None => (toml::Table::new(), "built-in defaults".to_string()),
+    };
+    let mut s: geardyn::nonlinear::BifurcationSettings =
+        geardyn::scenario::load::from_document(doc.clone(), &label).map_err(input_error)?;
+    let sweep = file
+        .sweep
+        .as_ref()
+        .filter(|s| s.parameter == geardyn::scenario::mechanism::SweepParameter::Speed);
+    for (key, value) in [
+        ("start", sweep.map(|s| s.from)),
+        ("end", sweep.map(|s| s.to)),
+        ("points", sweep.map(|s| s.points as f64)),
+    ] {
+        if !doc.contains_key(key) {
+            let v = value.ok_or_else(|| {
+                input_error(format!(
+                    "{label}: {key} [rpm] is missing and the mechanism file has no [sweep] with parameter = \"speed\" to take it from"
+                ))
+            })?;
+            match key {
+                "start" => s.start = v,
+                "end" => s.end = v,
+                _ => s.points = v as usize,
+            }
+        }
+    }
+    let mesh = match mesh.or_else(|| sweep.and_then(|s| s.mesh.clone())) {
+        Some(m) => m,
+        None => {
+            let built = file.build().map_err(lib_error(&label))?;
+            match built.meshes.as_slice() {
+                [only] => only.name.clone(),
+                many => {
+                    return Err(input_error(format!(
+                        "--mesh: the mechanism has {} meshes ({}); name the one whose period is the section period",
+                        many.len(),
+                        many.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")
+                    )))
+                }
+            }
+        }
+    };
+    Ok((s, mesh))
+}
+
+/// `samples.csv` (with the mesh deflection at each sample), `points.csv`,
+/// `summary.json` and the plots: the diagram of the mesh deflection, λT
+/// (when computed), period and impact regime along the speed, and the
+/// return map `δ_k ↦ δ_{k+1}` at `at` [rpm].
+pub fn write_bifurcation(dir: &Path, r: &MechanismBifurcation, at: f64) -> Result<()> {
+    write_result(dir, r)?;
+    let d = &r.diagram;
+    let index: std::collections::HashMap<(bool, usize, usize), f64> = d
+        .samples
+        .iter()
+        .zip(&r.sample_deflection)
+        .map(|(s, x)| ((s.branch == Branch::Up, s.point, s.sample), *x))
+        .collect();
+    let deflection = |s: &geardyn::nonlinear::SectionSample| {
+        index
+            .get(&(s.branch == Branch::Up, s.point, s.sample))
+            .map_or(f64::NAN, |x| x * 1e6)
+    };
+    let impact: Vec<_> = r.points.iter().map(|p| p.impact).collect();
+    crate::cmd::spur_pair::draw_diagram(
+        dir,
+        d,
+        &deflection,
+        &crate::cmd::spur_pair::Labels {
+            parameter: "reference speed [rpm]".into(),
+            state: format!("deflection of {} at the section [µm]", r.mesh),
+            title: r.name.clone(),
+        },
+        Some(&impact),
+    )?;
+    let next = |s: &geardyn::nonlinear::SectionSample| {
+        index
+            .get(&(s.branch == Branch::Up, s.point, s.sample + 1))
+            .map_or(f64::NAN, |x| x * 1e6)
+    };
+    crate::cmd::spur_pair::poincare_plot(
+        dir,
+        d,
+        at,
+        &|s| (deflection(s), next(s)),
+        "δ_k [µm]",
+        "δ_{k+1} [µm]",
+    )
 }
 
 /// A mechanism file is a whole mechanism: it is not merged onto a default

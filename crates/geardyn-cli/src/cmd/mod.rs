@@ -6,3 +6,4 @@ pub mod planetary;
 pub mod roller_screw;
 pub mod spectrum;
 pub mod spur_pair;
+pub mod study;

@@ -1,13 +1,15 @@
-//! `geardyn spur-pair <time|sweep|spectrum>`: parse, call the library, write, draw.
+//! `geardyn spur-pair <time|sweep|spectrum|bifurcation>`: parse, call the library, write, draw.
 use crate::common::{info, lib_error, load_params, out_dir, Bar, CommonArgs};
 use crate::output::{emit_json, write_result};
-use crate::plot::{line_plot, plot, PlotSpec, Series};
+use crate::plot::{line_plot, plot, scatter_plot, PlotSpec, Series};
 use crate::report::Figure;
 use anyhow::Result;
 use geardyn::analysis::spur_pair as an;
 use geardyn::model::spur_pair::analysis::{SpectrumResponse, TimeResponse};
 use geardyn::model::spur_pair::{SweepDirection, SweepResult};
+use geardyn::nonlinear::BifurcationDiagram;
 use geardyn::scenario::spur_pair::SpurPairScenario;
+use geardyn::study::bifurcation::{impact_code, period_code, SpurPairBifurcation};
 use std::path::Path;
 
 /// The default scenario (`geardyn example spur-pair`).
@@ -28,6 +30,11 @@ pub enum Command {
     },
     /// Amplitude spectrum [m] of the steady-state DTE, with the mesh frequency [Hz] and its harmonics marked.
     Spectrum {
+        #[command(flatten)]
+        common: CommonArgs,
+    },
+    /// Bifurcation diagram of the dimensionless pair of [bifurcation] (default Kahraman & Singh 1990 at light load): Poincaré samples at the mesh period on up and down continuation, period, largest Lyapunov exponent and impact regime per point (samples.csv, points.csv, summary.json, plots; docs/nonlinear.md).
+    Bifurcation {
         #[command(flatten)]
         common: CommonArgs,
     },
@@ -77,8 +84,169 @@ pub fn run(cmd: Command) -> Result<()> {
                 emit_json(&r)?;
             }
         }
+        Command::Bifurcation { common } => {
+            let (s, label) = load(&common)?;
+            let dir = out_dir(&common)?;
+            info(format!(
+                "bifurcation over {} = {} … {}, {} points per branch",
+                s.bifurcation.parameter, s.bifurcation.start, s.bifurcation.end, s.bifurcation.points
+            ));
+            let r = geardyn::study::bifurcation::spur_pair_bifurcation(&s)
+                .map_err(lib_error(&label))?;
+            if let Some(dir) = dir {
+                write_bifurcation(&dir, &r)?;
+                info(format!("wrote {}", dir.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            }
+        }
     }
     Ok(())
+}
+
+/// `samples.csv`, `points.csv`, `summary.json` and the plots of a spur-pair diagram.
+pub fn write_bifurcation(dir: &Path, r: &SpurPairBifurcation) -> Result<()> {
+    write_result(dir, r)?;
+    let d = &r.diagram;
+    let x = |s: &geardyn::nonlinear::SectionSample| s.state[0];
+    draw_diagram(
+        dir,
+        d,
+        &x,
+        &Labels {
+            parameter: d.parameter.clone(),
+            state: "DTE at the section x̄ = q/b [-]".into(),
+            title: format!(
+                "Spur pair (ζ = {}, F̄m = {}, ē = {})",
+                r.damping_ratio, r.mean_force, r.error_amplitude
+            ),
+        },
+        None,
+    )?;
+    poincare_plot(
+        dir,
+        d,
+        r.poincare_parameter,
+        &|s| (s.state[0], s.state[1]),
+        "x̄ [-]",
+        "dx̄/dτ [-]",
+    )
+}
+
+/// Axis labels of the diagram plots.
+pub struct Labels {
+    /// The parameter axis.
+    pub parameter: String,
+    /// The sampled quantity.
+    pub state: String,
+    /// Title prefix.
+    pub title: String,
+}
+
+/// `bifurcation.png` (the samples of both branches against the parameter),
+/// `lyapunov.png` (λT per point, when computed), `period.png` and
+/// `impact.png` (the motion and impact codes along the parameter).
+pub fn draw_diagram(
+    dir: &Path,
+    d: &BifurcationDiagram,
+    value: &dyn Fn(&geardyn::nonlinear::SectionSample) -> f64,
+    labels: &Labels,
+    impact: Option<&[Option<geardyn::nonlinear::ImpactSummary>]>,
+) -> Result<()> {
+    use geardyn::nonlinear::Branch;
+    let branch_samples = |b: Branch, name: &str| {
+        let s: Vec<_> = d.samples.iter().filter(|s| s.branch == b).collect();
+        Series::points(
+            name,
+            s.iter().map(|s| s.parameter).collect(),
+            s.iter().map(|s| value(s)).collect(),
+        )
+    };
+    scatter_plot(
+        &dir.join("bifurcation.png"),
+        &format!("{}: bifurcation diagram (Poincaré samples at the mesh period)", labels.title),
+        &labels.parameter,
+        &labels.state,
+        vec![branch_samples(Branch::Up, "up"), branch_samples(Branch::Down, "down")],
+        1,
+    )?;
+    let per_point = |b: Branch, name: &str, f: &dyn Fn(usize) -> f64| {
+        let idx: Vec<usize> = (0..d.points.len()).filter(|i| d.points[*i].branch == b).collect();
+        let mut pairs: Vec<(f64, f64)> = idx.iter().map(|i| (d.points[*i].parameter, f(*i))).collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Series::points(name, pairs.iter().map(|p| p.0).collect(), pairs.iter().map(|p| p.1).collect())
+    };
+    let lyap = |i: usize| d.points[i].lyapunov.map_or(f64::NAN, |l| l.per_period);
+    if d.points.iter().any(|p| p.lyapunov.is_some()) {
+        scatter_plot(
+            &dir.join("lyapunov.png"),
+            &format!("{}: largest Lyapunov exponent", labels.title),
+            &labels.parameter,
+            "λT [1/mesh period] (< 0 periodic, > 0 chaotic)",
+            vec![per_point(Branch::Up, "up", &lyap), per_point(Branch::Down, "down", &lyap)],
+            3,
+        )?;
+    }
+    let period = |i: usize| period_code(d.points[i].motion);
+    scatter_plot(
+        &dir.join("period.png"),
+        &format!("{}: motion", labels.title),
+        &labels.parameter,
+        "period n (0 quasi-periodic, −1 chaotic)",
+        vec![per_point(Branch::Up, "up", &period), per_point(Branch::Down, "down", &period)],
+        3,
+    )?;
+    let class = |i: usize| {
+        impact_code(match impact {
+            Some(v) => v[i].map(|s| s.class),
+            None => d.points[i].impact.map(|s| s.class),
+        })
+    };
+    scatter_plot(
+        &dir.join("impact.png"),
+        &format!("{}: impact regime", labels.title),
+        &labels.parameter,
+        "0 no impact, 1 single-sided, 2 double-sided, 3 no contact",
+        vec![per_point(Branch::Up, "up", &class), per_point(Branch::Down, "down", &class)],
+        3,
+    )
+}
+
+/// `poincare.png`: the samples of the grid point `at` on each branch in the plane `plane(sample)`.
+pub fn poincare_plot(
+    dir: &Path,
+    d: &BifurcationDiagram,
+    at: f64,
+    plane: &dyn Fn(&geardyn::nonlinear::SectionSample) -> (f64, f64),
+    x_label: &str,
+    y_label: &str,
+) -> Result<()> {
+    use geardyn::nonlinear::Branch;
+    let series = |b: Branch, name: &str| {
+        let pts: Vec<(f64, f64)> = d
+            .samples
+            .iter()
+            .filter(|s| s.branch == b && s.parameter == at)
+            .map(plane)
+            .collect();
+        Series::points(name, pts.iter().map(|p| p.0).collect(), pts.iter().map(|p| p.1).collect())
+    };
+    let label = d
+        .points
+        .iter()
+        .filter(|p| p.parameter == at)
+        .map(|p| format!("{:?} {}", p.branch, p.motion_label))
+        .collect::<Vec<_>>()
+        .join(", ");
+    scatter_plot(
+        &dir.join("poincare.png"),
+        &format!("Poincaré map at {} = {at} ({label})", d.parameter),
+        x_label,
+        y_label,
+        vec![series(Branch::Up, "up"), series(Branch::Down, "down")],
+        2,
+    )
 }
 
 fn warn_alias(r: &SpectrumResponse) {

@@ -27,6 +27,160 @@ pub struct SpurPairScenario {
     /// the run starts at the static deflection under the mean load, at rest.
     #[serde(default)]
     pub initial: Option<Initial>,
+    /// `[bifurcation]` (optional; absent: the Kahraman & Singh set of
+    /// [`BifurcationSection::default`]): `geardyn spur-pair bifurcation`.
+    #[serde(default)]
+    pub bifurcation: BifurcationSection,
+}
+
+/// Which pair `[bifurcation]` studies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BifurcationModel {
+    /// The dimensionless pair given by the `[bifurcation]` fields
+    /// (default: Kahraman & Singh 1990 at light mean load, docs/nonlinear.md).
+    Dimensionless,
+    /// The dimensionless form of this scenario's `[gears]`, `[mesh]`, `[load]`
+    /// (`load.fluctuating_torque` must be 0).
+    Scenario,
+}
+
+/// `[bifurcation]`: the spur pair's bifurcation diagram (docs/nonlinear.md).
+/// The model is the dimensionless pair
+/// ```text
+/// x̄'' + 2ζ f_c x̄' + (1 + κ cos Ωτ) ḡ(x̄) = F̄_m + ē Ω² sin Ωτ,   ḡ: dead zone |x̄| ≤ 1
+/// ```
+/// (time `τ = ω_n t`, displacement over the half backlash), sampled at the
+/// mesh period `2π/Ω`. The default set is that of docs/nonlinear.md:
+/// Kahraman & Singh (1990) at light mean load, `ζ = 0.05`, `F̄_m = 0.1`,
+/// `ē = 0.25` (our choice), `κ = 0.2` (Blankenship & Kahraman 1995).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BifurcationSection {
+    /// `dimensionless` (the fields below) or `scenario`.
+    pub model: BifurcationModel,
+    /// `ζ` [-], in `[0, 1]` (0.05).
+    pub damping_ratio: f64,
+    /// `κ`, the harmonic stiffness variation over the mean [-], in `[0, 1)` (0.2).
+    pub stiffness_variation: f64,
+    /// `F̄_m = F_m/(k_m b)` [-], finite (0.1).
+    pub mean_force: f64,
+    /// `ē = e/b`, static transmission error amplitude [-], `≥ 0` (0.25).
+    pub error_amplitude: f64,
+    /// `Ω = ω_m/ω_n` when the parameter is not `frequency_ratio` [-], `> 0` (1.0).
+    pub frequency_ratio: f64,
+    /// Mesh damping off in the gap (false).
+    pub switching_damping: bool,
+    /// Parameter value of the Poincaré-map plot (the nearest grid point) (1.3).
+    pub poincare_at: f64,
+    /// `frequency_ratio`, `mean_force` or `damping_ratio`.
+    pub parameter: String,
+    /// First parameter value [-] (0.3).
+    pub start: f64,
+    /// Last parameter value [-] (1.5).
+    pub end: f64,
+    /// Grid points per branch, `≥ 2` (121).
+    pub points: usize,
+    /// `both`, `up` or `down`.
+    pub branches: crate::nonlinear::Branches,
+    /// Mesh periods discarded per point (300).
+    pub transient_periods: usize,
+    /// Section samples per point (200).
+    pub sampled_periods: usize,
+    /// Largest Lyapunov exponent at each point (true).
+    pub lyapunov: bool,
+    /// `|λT|` counted as zero [1/period] (0.02).
+    pub lyapunov_zero_tolerance: f64,
+    /// `[bifurcation.period]`: period-detection tolerances.
+    pub period: crate::nonlinear::PeriodSettings,
+    /// `[bifurcation.integrator]`: the event-locating Dormand–Prince flow.
+    pub integrator: crate::nonlinear::FlowSettings,
+}
+
+impl Default for BifurcationSection {
+    fn default() -> Self {
+        let d = crate::nonlinear::BifurcationSettings::default();
+        BifurcationSection {
+            model: BifurcationModel::Dimensionless,
+            damping_ratio: 0.05,
+            stiffness_variation: 0.2,
+            mean_force: 0.1,
+            error_amplitude: 0.25,
+            frequency_ratio: 1.0,
+            switching_damping: false,
+            poincare_at: 1.3,
+            parameter: d.parameter,
+            start: 0.3,
+            end: 1.5,
+            points: 121,
+            branches: d.branches,
+            transient_periods: d.transient_periods,
+            sampled_periods: d.sampled_periods,
+            lyapunov: true,
+            lyapunov_zero_tolerance: d.lyapunov_zero_tolerance,
+            period: d.period,
+            integrator: d.integrator,
+        }
+    }
+}
+
+impl BifurcationSection {
+    /// The diagram's settings (checked; errors name `bifurcation.<field>`).
+    pub fn settings(&self) -> Result<crate::nonlinear::BifurcationSettings> {
+        let s = crate::nonlinear::BifurcationSettings {
+            parameter: self.parameter.clone(),
+            start: self.start,
+            end: self.end,
+            points: self.points,
+            branches: self.branches,
+            transient_periods: self.transient_periods,
+            sampled_periods: self.sampled_periods,
+            lyapunov: self.lyapunov,
+            lyapunov_zero_tolerance: self.lyapunov_zero_tolerance,
+            period: self.period.clone(),
+            integrator: self.integrator.clone(),
+        };
+        s.validate().map_err(|e| e.in_section("bifurcation"))?;
+        Checker::new()
+            .finite("bifurcation.poincare_at", self.poincare_at, "")
+            .finish()?;
+        Ok(s)
+    }
+
+    /// The dimensionless pair (`model = "dimensionless"`), checked.
+    pub fn pair(&self) -> Result<crate::model::spur_pair::SpurPairDimensionless> {
+        Checker::new()
+            .within("bifurcation.damping_ratio", self.damping_ratio, "", 0.0, 1.0)
+            .require(
+                (0.0..1.0).contains(&self.stiffness_variation),
+                "bifurcation.stiffness_variation",
+                self.stiffness_variation,
+                "",
+                "in [0, 1)",
+            )
+            .finite("bifurcation.mean_force", self.mean_force, "")
+            .non_negative("bifurcation.error_amplitude", self.error_amplitude, "")
+            .positive("bifurcation.frequency_ratio", self.frequency_ratio, "")
+            .finish()?;
+        Ok(crate::model::spur_pair::SpurPairDimensionless {
+            damping_ratio: self.damping_ratio,
+            stiffness: crate::element::MeshStiffness::harmonic(
+                1.0,
+                self.stiffness_variation,
+            )?,
+            mean_stiffness: 1.0,
+            frequency_ratio: self.frequency_ratio,
+            mean_force: self.mean_force,
+            fluctuating_force: 0.0,
+            fluctuating_frequency_ratio: 0.0,
+            error_amplitude: self.error_amplitude,
+            error_phase: 0.0,
+            backlash: crate::element::Backlash {
+                half_clearance: 1.0,
+            },
+            switching_damping: self.switching_damping,
+        })
+    }
 }
 
 /// `[initial]`: initial state of the time response.

@@ -10,3 +10,4 @@ mod nonlinear;
 mod planetary;
 mod reference;
 mod roller_screw;
+mod study;
