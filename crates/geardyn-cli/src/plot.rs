@@ -310,7 +310,8 @@ pub fn scatter_plot(
     }
     let (px, py) = (0.02 * (x1 - x0), 0.05 * (y1 - y0));
     let (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
-    let tmp = crate::output::temporary_path(path, "tmp.png");
+    let target = crate::stage::resolve(path);
+    let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
     {
         let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
         root.fill(&WHITE)
@@ -352,6 +353,9 @@ pub fn scatter_plot(
         root.present()
             .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
     }
-    std::fs::rename(&tmp, path).map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    std::fs::rename(&tmp, &target).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow!("plot {}: {e}", path.display())
+    })?;
     Ok(())
 }
