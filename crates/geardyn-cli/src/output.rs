@@ -87,3 +87,199 @@ pub fn progress(label: &str, len: u64) -> indicatif::ProgressBar {
     bar.set_message(label.to_string());
     bar
 }
+
+/// Largest number of samples kept for the figures of a streamed run.
+pub const PLOT_SAMPLES: usize = 20_000;
+
+/// Streams a run's samples to a CSV file as they are computed (the bytes
+/// [`write_table`] writes for the same samples), through a temporary file in
+/// the output folder's staging area, so that memory does not grow with the
+/// duration (issue 14 item 6). It keeps a bounded copy for the figures: every
+/// sample when the run has at most [`PLOT_SAMPLES`], otherwise, per bucket of
+/// consecutive samples, the two samples where the first output is smallest
+/// and largest (the envelope a line plot of the whole run shows).
+/// A failed write stops the run (`cancelled`) and is returned by [`finish`](Self::finish).
+pub struct CsvStream {
+    path: std::path::PathBuf,
+    target: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    writer: Option<csv::Writer<std::io::BufWriter<std::fs::File>>>,
+    error: Option<anyhow::Error>,
+    record: Vec<String>,
+    names: Vec<String>,
+    stride: usize,
+    bucket: Vec<f64>,
+    bucket_len: usize,
+    kept: Vec<Vec<f64>>,
+}
+
+impl CsvStream {
+    /// A stream to `path` with columns `t` and `outputs`, for a run of about
+    /// `expected_samples` samples.
+    pub fn create(path: &Path, outputs: &[String], expected_samples: usize) -> Result<Self> {
+        let target = crate::stage::resolve(path);
+        let (file, tmp) = crate::stage::create_temporary(&target)?;
+        let mut writer = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 16, file));
+        let mut names = vec!["t".to_string()];
+        names.extend(outputs.iter().cloned());
+        if let Err(e) = writer.write_record(&names) {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(anyhow::anyhow!("cannot write {}: {e}", path.display()));
+        }
+        let stride = expected_samples.div_ceil(PLOT_SAMPLES / 2).max(1);
+        let stride = if expected_samples <= PLOT_SAMPLES {
+            1
+        } else {
+            stride
+        };
+        Ok(CsvStream {
+            path: path.to_path_buf(),
+            target,
+            tmp,
+            writer: Some(writer),
+            error: None,
+            record: Vec::with_capacity(names.len()),
+            kept: vec![Vec::new(); names.len()],
+            bucket: Vec::with_capacity(2 * names.len()),
+            bucket_len: 0,
+            names,
+            stride,
+        })
+    }
+
+    fn keep(&mut self, row: &[f64]) {
+        for (c, v) in self.kept.iter_mut().zip(row) {
+            c.push(*v);
+        }
+    }
+
+    fn flush_bucket(&mut self) {
+        let w = self.names.len();
+        if self.bucket_len == 0 {
+            return;
+        }
+        let (lo, hi) = (self.bucket[..w].to_vec(), self.bucket[w..].to_vec());
+        // In time order.
+        if lo[0] <= hi[0] {
+            self.keep(&lo);
+            if hi[0] != lo[0] {
+                self.keep(&hi);
+            }
+        } else {
+            self.keep(&hi);
+            self.keep(&lo);
+        }
+        self.bucket_len = 0;
+    }
+
+    /// Closes the file and moves it to its place in the staging area; the
+    /// first write error of the run, if any.
+    pub fn finish(mut self) -> Result<()> {
+        let done = match (self.error.take(), self.writer.take()) {
+            (Some(e), _) => Err(e),
+            (None, Some(w)) => w
+                .into_inner()
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {}", self.path.display(), e.error()))
+                .and_then(|b| {
+                    b.into_inner().map_err(|e| {
+                        anyhow::anyhow!("cannot write {}: {}", self.path.display(), e.error())
+                    })
+                })
+                .map(|f| {
+                    f.sync_all().ok();
+                }),
+            (None, None) => Ok(()),
+        };
+        let renamed = done.and_then(|_| {
+            std::fs::rename(&self.tmp, &self.target)
+                .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", self.path.display()))
+        });
+        if renamed.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        renamed
+    }
+
+    /// The write error that stopped the run, if any (the temporary file is
+    /// removed when the stream is dropped).
+    pub fn take_error(&mut self) -> Option<anyhow::Error> {
+        self.error.take()
+    }
+
+    /// The samples kept for the figures, as a table with the file's columns.
+    pub fn plot_table(&mut self) -> Table {
+        self.flush_bucket();
+        let mut t = Table::new();
+        for (n, c) in self.names.iter().zip(std::mem::take(&mut self.kept)) {
+            let _ = t.push(n, c);
+        }
+        t
+    }
+}
+
+impl geardyn::integrate::Observer for CsvStream {
+    fn observe(&mut self, t: f64, outputs: &[f64]) {
+        if self.error.is_some() {
+            return;
+        }
+        use std::fmt::Write as _;
+        self.record.resize(outputs.len() + 1, String::new());
+        for (field, v) in self
+            .record
+            .iter_mut()
+            .zip(std::iter::once(&t).chain(outputs))
+        {
+            field.clear();
+            let _ = write!(field, "{v}");
+        }
+        if let Some(w) = self.writer.as_mut() {
+            if let Err(e) = w.write_record(&self.record) {
+                self.error = Some(anyhow::anyhow!("cannot write {}: {e}", self.path.display()));
+                return;
+            }
+        }
+        if self.stride == 1 {
+            self.kept[0].push(t);
+            for (c, v) in self.kept[1..].iter_mut().zip(outputs) {
+                c.push(*v);
+            }
+            return;
+        }
+        let w = self.names.len();
+        let x = outputs.first().copied().unwrap_or(0.0);
+        if self.bucket_len == 0 {
+            self.bucket.clear();
+            for _ in 0..2 {
+                self.bucket.push(t);
+                self.bucket.extend_from_slice(outputs);
+            }
+        } else {
+            if x < self.bucket[1] {
+                self.bucket[0] = t;
+                self.bucket[1..w].copy_from_slice(outputs);
+            }
+            if x > self.bucket[w + 1] {
+                self.bucket[w] = t;
+                self.bucket[w + 1..].copy_from_slice(outputs);
+            }
+        }
+        self.bucket_len += 1;
+        if self.bucket_len == self.stride {
+            self.flush_bucket();
+        }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.error.is_some()
+    }
+}
+
+impl Drop for CsvStream {
+    fn drop(&mut self) {
+        // Not finished (an error path): leave no temporary file behind.
+        if self.writer.is_some() {
+            drop(self.writer.take());
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}

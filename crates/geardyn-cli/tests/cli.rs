@@ -418,3 +418,79 @@ fn an_interrupted_run_leaves_no_staging_or_temporary_files() {
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert_eq!(names_in(&out), Vec::<String>::new());
 }
+
+/// Issue 14 item 3, the exit-code contract both ways: a step-limited run
+/// exits 1 with its time; bad input exits 2 naming its field (an output rate
+/// that leaves too few samples, one so high it would be a single sample, a
+/// NaN flag, a parameter file that never ends); no case exits 0.
+#[test]
+fn exit_codes_keep_the_contract_both_ways() {
+    let o = geardyn(&["spur-pair", "time", "--set", "solver.step=1e-300", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "stderr: {}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("step limit") && e.contains("t ="), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(o.stdout.is_empty());
+
+    let o = geardyn(&[
+        "spur-pair",
+        "time",
+        "--set",
+        "run.sample_rate_hz=10",
+        "--json",
+    ]);
+    assert_input_error(&o, &["run.sample_rate_hz", "Hz"]);
+    let o = geardyn(&[
+        "spur-pair",
+        "time",
+        "--set",
+        "run.sample_rate_hz=1e308",
+        "--json",
+    ]);
+    assert_input_error(&o, &["run.sample_rate_hz", "Hz"]);
+    let o = geardyn(&["spur-pair", "time", "--params", "/dev/zero", "--json"]);
+    assert_input_error(&o, &["/dev/zero", "MiB"]);
+
+    let dir = tmp("exit-codes");
+    let o = geardyn(&["spur-pair", "time", "-o", dir.join("run").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
+    let csv = dir.join("run/time.csv");
+    let o = geardyn(&[
+        "spectrum",
+        csv.to_str().unwrap(),
+        "--column",
+        "dte",
+        "--from",
+        "NaN",
+        "--json",
+    ]);
+    assert_input_error(&o, &["--from"]);
+}
+
+/// Issue 14 item 6: `spur-pair time -o` streams its samples; the streamed
+/// `time.csv` holds every sample (rows = duration × rate + 1) and the same
+/// statistics as `--json` without `-o` (the same one-pass reduction).
+#[test]
+fn a_streamed_time_csv_is_complete_and_agrees_with_json() {
+    let dir = tmp("streamed");
+    let out = dir.join("run");
+    let o = geardyn(&["spur-pair", "time", "-o", out.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
+    let with_files: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let o = geardyn(&["spur-pair", "time", "--json"]);
+    let bare: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "dte_mean",
+        "dte_rms_ac",
+        "dynamic_factor",
+        "contact_loss_fraction",
+        "samples",
+    ] {
+        assert_eq!(with_files[k], bare[k], "{k}");
+    }
+    let text = std::fs::read_to_string(out.join("time.csv")).unwrap();
+    // Example: 0.05 s at 200 kHz, both ends included (scenarios/spur-pair.toml).
+    assert_eq!(text.lines().count(), 1 + 10_001);
+    assert_eq!(bare["samples"], 10_001);
+    assert!(text.starts_with("t,dte,"), "{}", &text[..40]);
+}

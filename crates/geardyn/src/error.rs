@@ -186,6 +186,57 @@ impl Error {
         }
     }
 
+    /// Rewrites a model parameter's out-of-range error as the scenario
+    /// file's field (issue 14 item 5): the first entry of `fields` whose
+    /// `param` pattern matches the error's field gives the file's dotted path,
+    /// unit and the factor from SI to that unit. A `*` in a pattern matches an
+    /// index (`stages[*].sun_mesh.stiffness_mean`) and is copied into the path;
+    /// a pattern ending in `.` renames a prefix (`stages[*].` → `stage[*].`).
+    /// Other errors pass unchanged.
+    pub fn as_in_file(self, fields: &[FileField]) -> Self {
+        match self {
+            Error::OutOfRange {
+                field,
+                value,
+                unit,
+                range,
+            } => {
+                for f in fields {
+                    if let Some((index, rest)) = match_pattern(f.param, &field) {
+                        let path = f.path.replacen('*', &index, 1);
+                        if f.param.ends_with('.') {
+                            return Error::OutOfRange {
+                                field: format!("{path}{rest}"),
+                                value,
+                                unit,
+                                range,
+                            };
+                        }
+                        if rest.is_empty() {
+                            return Error::OutOfRange {
+                                field: path,
+                                value: value * f.per_si,
+                                unit: f.unit.to_string(),
+                                range,
+                            };
+                        }
+                    }
+                }
+                Error::OutOfRange {
+                    field,
+                    value,
+                    unit,
+                    range,
+                }
+            }
+            Error::Context { context, source } => Error::Context {
+                context,
+                source: Box::new(source.as_in_file(fields)),
+            },
+            other => other,
+        }
+    }
+
     /// The error with its field names prefixed by `prefix.` (for settings that
     /// sit in a table of a scenario file, e.g. `"solver"`).
     pub fn in_section(self, prefix: &str) -> Self {
@@ -252,6 +303,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn model_fields_are_renamed_to_the_files_fields_in_the_files_unit() {
+        const F: [FileField; 3] = [
+            FileField::scaled("stages[*].sun_mesh.half_backlash", "stage[*].sun_mesh.backlash_um", 1e6, "µm"),
+            FileField::si("sun_inertia", "gears.sun_inertia", "kg·m²"),
+            FileField::prefix("stages[*].", "stage[*]."),
+        ];
+        let e = Error::out_of_range("stages[1].sun_mesh.half_backlash", -1e-6, "m", ">= 0");
+        assert_eq!(
+            e.as_in_file(&F).to_string(),
+            "stage[1].sun_mesh.backlash_um = -1 µm is out of range: must be >= 0"
+        );
+        let e = Error::out_of_range("sun_inertia", -1.0, "kg·m²", "> 0").context("model");
+        assert!(e.as_in_file(&F).to_string().contains("gears.sun_inertia = -1 kg·m²"));
+        let e = Error::out_of_range("stages[0].planets", 0.0, "", ">= 1");
+        assert!(e.as_in_file(&F).to_string().starts_with("stage[0].planets = 0"));
+        // No match: unchanged.
+        let e = Error::out_of_range("speed", 1.0, "rad/s", "> 2");
+        assert!(e.as_in_file(&F).to_string().starts_with("speed = 1 rad/s"));
+    }
+
+    #[test]
     fn huge_and_tiny_values_print_in_scientific_notation() {
         let e = Error::out_of_range("run.duration", 1e308, "s", "<= 1e6");
         assert_eq!(
@@ -280,5 +352,81 @@ mod tests {
         let e = Error::out_of_range("step", 0.0, "s", "> 0").in_section("solver");
         assert!(e.is_input());
         assert!(e.to_string().starts_with("solver.step = 0 s"), "{e}");
+    }
+}
+
+/// Where a model parameter sits in a scenario file (see [`Error::as_in_file`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FileField {
+    /// The parameter's name in the model's checks (`sun_mesh_stiffness`).
+    pub param: &'static str,
+    /// Its dotted path in the file (`mesh.sun_stiffness`).
+    pub path: &'static str,
+    /// File unit per SI unit (1e6 for a `_um` field).
+    pub per_si: f64,
+    /// The file's unit.
+    pub unit: &'static str,
+}
+
+impl FileField {
+    /// A field in SI under another name.
+    pub const fn si(param: &'static str, path: &'static str, unit: &'static str) -> Self {
+        FileField {
+            param,
+            path,
+            per_si: 1.0,
+            unit,
+        }
+    }
+    /// A field in a scaled unit.
+    pub const fn scaled(
+        param: &'static str,
+        path: &'static str,
+        per_si: f64,
+        unit: &'static str,
+    ) -> Self {
+        FileField {
+            param,
+            path,
+            per_si,
+            unit,
+        }
+    }
+    /// A renamed prefix (`param` and `path` end in `.`).
+    pub const fn prefix(param: &'static str, path: &'static str) -> Self {
+        FileField {
+            param,
+            path,
+            per_si: 1.0,
+            unit: "",
+        }
+    }
+}
+
+/// `Some((index, rest))` when `field` matches `pattern` (one `*` standing
+/// for an index; a trailing `.` matching any rest).
+fn match_pattern(pattern: &str, field: &str) -> Option<(String, String)> {
+    let (head, tail) = match pattern.split_once('*') {
+        Some((h, t)) => (h, Some(t)),
+        None => (pattern, None),
+    };
+    let after = field.strip_prefix(head)?;
+    let (index, after) = match tail {
+        Some(t) => {
+            let n = after.find(|c: char| !c.is_ascii_digit())?;
+            if n == 0 {
+                return None;
+            }
+            let rest = after[n..].strip_prefix(t)?;
+            (after[..n].to_string(), rest)
+        }
+        None => (String::new(), after),
+    };
+    if pattern.ends_with('.') {
+        Some((index, after.to_string()))
+    } else if after.is_empty() {
+        Some((index, String::new()))
+    } else {
+        None
     }
 }

@@ -1,5 +1,5 @@
 //! Analyses of the single-DOF spur pair (`geardyn spur-pair ...`).
-use crate::integrate::Monitor;
+use crate::integrate::{Monitor, Observer};
 use crate::model::spur_pair::analysis::{self, SpectrumResponse, TimeResponse};
 use crate::model::spur_pair::{frequency_sweep, SweepResult};
 use crate::scenario::spur_pair::SpurPairScenario;
@@ -9,6 +9,26 @@ use crate::Result;
 pub fn time(s: &SpurPairScenario, monitor: &dyn Monitor) -> Result<TimeResponse> {
     let model = s.model()?;
     analysis::time(&model, &s.time_settings(&model)?, monitor)
+}
+
+/// [`time`] with the samples streamed to `sink` as they are computed
+/// (columns `t` and [`output_names`]): memory independent of the duration;
+/// the result's `series` is empty.
+pub fn time_streamed(
+    s: &SpurPairScenario,
+    monitor: &dyn Monitor,
+    sink: &mut dyn Observer,
+) -> Result<TimeResponse> {
+    let model = s.model()?;
+    analysis::time_streamed(&model, &s.time_settings(&model)?, monitor, sink)
+}
+
+/// The names of the spur pair's outputs, the columns after `t` of its time series.
+pub fn output_names() -> Vec<String> {
+    crate::model::spur_pair::OUTPUTS
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 /// Frequency-response curve up and down (`[sweep]`, with the `[solver]` method).

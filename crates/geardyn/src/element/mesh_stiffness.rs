@@ -59,7 +59,7 @@ impl MeshStiffness {
                 "mesh_stiffness_amplitude",
                 amplitude,
                 "N/m",
-                &format!("in [0, mean = {mean}]"),
+                &format!("in [0, mean = {}]", crate::error::show(mean)),
             ));
         }
         Ok(MeshStiffness::Harmonic { mean, amplitude })

@@ -2,6 +2,7 @@
 //! the settings of each analysis. SI unless a field name carries its unit.
 use super::solver::{MethodName, SolverSection};
 use super::Checker;
+use crate::error::FileField;
 use crate::identify::FilterKind;
 use crate::integrate::Method;
 use crate::model::apvsa::analysis::{
@@ -296,7 +297,7 @@ impl ApvsaScenario {
             drive_stiffness: d.stiffness,
             drive_damping: d.damping,
         };
-        p.validate()?;
+        p.validate().map_err(|e| e.as_in_file(&APVSA_FILE_FIELDS))?;
         Ok(p)
     }
 
@@ -555,3 +556,59 @@ mod tests {
         assert!(e.contains("x.toml") && e.contains("colour"), "{e}");
     }
 }
+
+/// The APVSA parameters' places in the scenario file (issue 14 item 5: a
+/// message names the field as written in the file, in the file's unit).
+const APVSA_FILE_FIELDS: [FileField; 34] = [
+    FileField::si("planets", "gears.planets", ""),
+    FileField::si("sun_teeth", "gears.sun_teeth", ""),
+    FileField::si("ring_teeth", "gears.ring_teeth", ""),
+    FileField::si("planet_teeth", "gears.planet_teeth", ""),
+    FileField::si("sun_inertia", "gears.sun_inertia", "kg·m²"),
+    FileField::si("ring_inertia", "gears.ring_inertia", "kg·m²"),
+    FileField::si("planet_inertia", "gears.planet_inertia", "kg·m²"),
+    FileField::scaled("sun_radius", "gears.sun_radius_mm", 1e3, "mm"),
+    FileField::scaled("planet_radius", "gears.planet_radius_mm", 1e3, "mm"),
+    FileField::scaled("ring_radius", "gears.ring_radius_mm", 1e3, "mm"),
+    FileField::si("sun_mesh_stiffness", "mesh.sun_stiffness", "N/m"),
+    FileField::si("ring_mesh_stiffness", "mesh.ring_stiffness", "N/m"),
+    FileField::si("mesh_stiffness_variation", "mesh.stiffness_variation", ""),
+    FileField::si("sun_mesh_damping", "mesh.sun_damping", "N·s/m"),
+    FileField::si("ring_mesh_damping", "mesh.ring_damping", "N·s/m"),
+    FileField::scaled("sun_error_amplitude", "mesh.sun_error_um", 1e6, "µm"),
+    FileField::scaled("ring_error_amplitude", "mesh.ring_error_um", 1e6, "µm"),
+    FileField::scaled("sun_backlash", "mesh.sun_backlash_um", 1e6, "µm"),
+    FileField::scaled("ring_backlash", "mesh.ring_backlash_um", 1e6, "µm"),
+    FileField::scaled(
+        "spring_stiffness",
+        "spring.stiffness_n_per_mm",
+        1e-3,
+        "N/mm",
+    ),
+    FileField::si("spring_damping", "spring.damping", "N·s/m"),
+    FileField::scaled("rack_arm", "spring.rack_arm_mm", 1e3, "mm"),
+    FileField::scaled("pinion_radius", "spring.pinion_radius_mm", 1e3, "mm"),
+    FileField::scaled("lever_half_length", "lever.half_length_mm", 1e3, "mm"),
+    FileField::si(
+        "slider_contact_stiffness",
+        "lever.slider_contact_stiffness",
+        "N/m",
+    ),
+    FileField::si(
+        "slider_contact_damping",
+        "lever.slider_contact_damping",
+        "N·s/m",
+    ),
+    FileField::si("slider_mass", "lever.slider_mass", "kg"),
+    FileField::scaled("screw_lead", "lever.screw_lead_mm", 1e3, "mm"),
+    FileField::si(
+        "motor_torque_constant",
+        "lever.motor_torque_constant",
+        "N·m/A",
+    ),
+    FileField::si("housing_inertia", "housing.inertia", "kg·m²"),
+    FileField::si("housing_damping", "housing.damping", "N·m·s/rad"),
+    FileField::si("housing_stiffness", "housing.stiffness", "N·m/rad"),
+    FileField::si("drive_stiffness", "drive.stiffness", "N·m/rad"),
+    FileField::si("drive_damping", "drive.damping", "N·m·s/rad"),
+];

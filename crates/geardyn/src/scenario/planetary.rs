@@ -5,6 +5,7 @@
 //! `pressure_angle_deg`, `speed_rpm`, `backlash_um`, `stiffness_gn_per_m`).
 //! Radii default to module and teeth; inertias default to disc or rim rules
 //! (see [`BodyFile`]); both can be given explicitly.
+use crate::error::FileField;
 use crate::integrate::Method;
 use crate::model::planetary::analysis::{CampbellSettings, TransientSettings};
 use crate::model::planetary::{solver_defaults, PlanetaryTrain};
@@ -425,7 +426,9 @@ impl PlanetaryFile {
                 switching_damping: f.switching_damping,
             },
         };
-        params.validate()?;
+        params
+            .validate()
+            .map_err(|e| e.as_in_file(&PLANETARY_FILE_FIELDS))?;
         Ok(params)
     }
 
@@ -546,3 +549,60 @@ impl PlanetaryFile {
             .finish()
     }
 }
+
+/// The planetary parameters' places in the scenario file (issue 14 item 5:
+/// a message names the field as written in the file, in the file's unit).
+/// Parameters derived from several fields (radii from module and teeth, the
+/// stiffness amplitude from the mean and the variation) keep their names.
+const PLANETARY_FILE_FIELDS: [FileField; 10] = [
+    FileField::scaled(
+        "stages[*].sun_mesh.stiffness_mean",
+        "stage[*].sun_mesh.stiffness_gn_per_m",
+        1e-9,
+        "GN/m",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.stiffness_mean",
+        "stage[*].ring_mesh.stiffness_gn_per_m",
+        1e-9,
+        "GN/m",
+    ),
+    FileField::scaled(
+        "stages[*].sun_mesh.half_backlash",
+        "stage[*].sun_mesh.backlash_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.half_backlash",
+        "stage[*].ring_mesh.backlash_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].sun_mesh.ste_amplitude",
+        "stage[*].sun_mesh.ste_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.ste_amplitude",
+        "stage[*].ring_mesh.ste_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].sun_eccentricity",
+        "stage[*].sun_eccentricity_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_eccentricity",
+        "stage[*].ring_eccentricity_um",
+        1e6,
+        "µm",
+    ),
+    FileField::si("output_torque", "output_torque_nm", "N·m"),
+    FileField::prefix("stages[*].", "stage[*]."),
+];

@@ -150,7 +150,13 @@ impl BifurcationSection {
     /// The dimensionless pair (`model = "dimensionless"`), checked.
     pub fn pair(&self) -> Result<crate::model::spur_pair::SpurPairDimensionless> {
         Checker::new()
-            .within("bifurcation.damping_ratio", self.damping_ratio, "", 0.0, 1.0)
+            .within(
+                "bifurcation.damping_ratio",
+                self.damping_ratio,
+                "",
+                0.0,
+                1.0,
+            )
             .require(
                 (0.0..1.0).contains(&self.stiffness_variation),
                 "bifurcation.stiffness_variation",
@@ -164,10 +170,7 @@ impl BifurcationSection {
             .finish()?;
         Ok(crate::model::spur_pair::SpurPairDimensionless {
             damping_ratio: self.damping_ratio,
-            stiffness: crate::element::MeshStiffness::harmonic(
-                1.0,
-                self.stiffness_variation,
-            )?,
+            stiffness: crate::element::MeshStiffness::harmonic(1.0, self.stiffness_variation)?,
             mean_stiffness: 1.0,
             frequency_ratio: self.frequency_ratio,
             mean_force: self.mean_force,
@@ -275,8 +278,10 @@ impl SpurPairScenario {
         let g = &self.gears;
         let m = &self.mesh;
         let l = &self.load;
+        // Upper bounds far beyond any gear (issue 14 item 2: a finite value
+        // in the file must not overflow in SI, e.g. 1e308 rpm → inf rad/s).
         Checker::new()
-            .positive("gears.module_mm", g.module_mm, "mm")
+            .within("gears.module_mm", g.module_mm, "mm", 0.01, 1000.0)
             .within(
                 "gears.pressure_angle_deg",
                 g.pressure_angle_deg,
@@ -300,7 +305,7 @@ impl SpurPairScenario {
             )
             .positive("gears.pinion_inertia", g.pinion_inertia, "kg·m²")
             .positive("gears.gear_inertia", g.gear_inertia, "kg·m²")
-            .positive("mesh.stiffness_mean", m.stiffness_mean, "N/m")
+            .within("mesh.stiffness_mean", m.stiffness_mean, "N/m", 1.0, 1e15)
             .non_negative("mesh.stiffness_amplitude", m.stiffness_amplitude, "N/m")
             .within("mesh.contact_ratio", m.contact_ratio, "", 1.0, 1.999)
             .within("mesh.damping_ratio", m.damping_ratio, "", 0.0, 1.0)
@@ -311,14 +316,16 @@ impl SpurPairScenario {
                 m.transmission_error_phase_deg,
                 "deg",
             )
-            .finite("load.pinion_torque", l.pinion_torque, "N·m")
+            .within("load.pinion_torque", l.pinion_torque, "N·m", -1e9, 1e9)
             .non_negative("load.fluctuating_torque", l.fluctuating_torque, "N·m")
-            .non_negative(
+            .within(
                 "load.fluctuating_frequency_hz",
                 l.fluctuating_frequency_hz,
                 "Hz",
+                0.0,
+                1e9,
             )
-            .non_negative("load.speed_rpm", l.speed_rpm, "rpm")
+            .within("load.speed_rpm", l.speed_rpm, "rpm", 0.0, 1e7)
             .finish()?;
         let base =
             |z: u32| 0.5 * g.module_mm * 1e-3 * z as f64 * g.pressure_angle_deg.to_radians().cos();

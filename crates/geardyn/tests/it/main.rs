@@ -5,6 +5,8 @@ mod apvsa;
 mod assembly;
 mod determinism;
 mod fem;
+mod field_matrix;
+mod fuzz;
 mod mesh_stiffness;
 mod nonlinear;
 mod planetary;

@@ -2,10 +2,9 @@
 //! model's speed and the spectrum of its steady-state DTE. (The frequency
 //! sweep is [`super::frequency_sweep`].)
 use super::SpurPair;
-use crate::integrate::{solve, Method, Monitor, Monitored, Recorder, Span, Stats};
+use crate::integrate::{solve, Method, Monitor, Monitored, Observer, Recorder, Span, Stats};
 use crate::signal::{
-    amplitude_spectrum, dominant_peak, find_peaks, order_table, series_stats, OrderPeak, Peak,
-    Spectrum, Window,
+    amplitude_spectrum, dominant_peak, find_peaks, order_table, OrderPeak, Peak, Spectrum, Window,
 };
 use crate::system::StructuralSystem;
 use crate::table::{columns, Table, Tables};
@@ -121,6 +120,101 @@ impl Tables for TimeResponse {
     }
 }
 
+/// The steady-window statistics of the time response, accumulated sample
+/// by sample so that a streamed run holds no series (issue 14 item 6):
+/// ```text
+/// mean = Σ x_k / n,   rms_ac = √( Σ (x_k − K)² / n − (Σ (x_k − K) / n)² )
+/// ```
+/// over the samples with `t_k ≥ steady_state_from`, with the shift `K` the
+/// window's first DTE sample (so the one-pass variance does not cancel:
+/// `|mean − K|` is of the order of the AC amplitude, not of the mean).
+#[derive(Debug, Clone)]
+struct SteadyWindow {
+    from: f64,
+    columns: [usize; 3],
+    n: usize,
+    sum: f64,
+    shift: f64,
+    shifted: f64,
+    shifted_sq: f64,
+    min: f64,
+    max: f64,
+    force_max: f64,
+    force_min: f64,
+    apart: usize,
+}
+
+impl SteadyWindow {
+    fn new(names: &[String], from: f64) -> Self {
+        let at = |n: &str| names.iter().position(|x| x == n).unwrap_or(0);
+        SteadyWindow {
+            from,
+            columns: [at("dte"), at("mesh_force"), at("contact")],
+            n: 0,
+            sum: 0.0,
+            shift: 0.0,
+            shifted: 0.0,
+            shifted_sq: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            force_max: f64::NEG_INFINITY,
+            force_min: f64::INFINITY,
+            apart: 0,
+        }
+    }
+
+    fn add(&mut self, t: f64, outputs: &[f64]) {
+        if t < self.from {
+            return;
+        }
+        let [d, f, c] = self.columns;
+        let (x, force, contact) = (outputs[d], outputs[f], outputs[c]);
+        if self.n == 0 {
+            self.shift = x;
+        }
+        self.n += 1;
+        self.sum += x;
+        let y = x - self.shift;
+        self.shifted += y;
+        self.shifted_sq += y * y;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        self.force_max = self.force_max.max(force);
+        self.force_min = self.force_min.min(force);
+        if contact <= 0.0 {
+            self.apart += 1;
+        }
+    }
+
+    /// `(mean, rms_ac)`; NaN for an empty window.
+    fn moments(&self) -> (f64, f64) {
+        if self.n == 0 {
+            return (f64::NAN, f64::NAN);
+        }
+        let n = self.n as f64;
+        let m = self.shifted / n;
+        (self.sum / n, (self.shifted_sq / n - m * m).max(0.0).sqrt())
+    }
+}
+
+/// Forwards each sample to a sink and to the steady-window statistics.
+struct Tee<'a> {
+    sink: &'a mut dyn Observer,
+    steady: SteadyWindow,
+    samples: usize,
+}
+
+impl Observer for Tee<'_> {
+    fn observe(&mut self, t: f64, outputs: &[f64]) {
+        self.samples += 1;
+        self.steady.add(t, outputs);
+        self.sink.observe(t, outputs);
+    }
+    fn cancelled(&self) -> bool {
+        self.sink.cancelled()
+    }
+}
+
 /// Integrates the spur pair over `settings` and reduces the steady window.
 /// A run that does not complete is [`Error::Run`] with its samples.
 pub fn time(
@@ -130,40 +224,59 @@ pub fn time(
 ) -> Result<TimeResponse> {
     settings.validate()?;
     let span = Span::new(0.0, settings.duration, 1.0 / settings.sample_rate_hz);
+    let mut recorder = Recorder::new(model.output_names(), span.sample_count());
+    match time_streamed(model, settings, monitor, &mut recorder) {
+        Ok(mut r) => {
+            r.series = Table::from_recorder(&recorder);
+            Ok(r)
+        }
+        Err(Error::Run { what, status, .. }) => Err(Error::Run {
+            what,
+            status,
+            samples: Box::new(Table::from_recorder(&recorder)),
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+/// [`time`] with the samples passed to `sink` as they are computed (in time
+/// order; columns [`SpurPair::output_names`] after `t`) instead of being kept:
+/// the memory of the run does not grow with its duration. The result's
+/// `series` is empty; its statistics equal [`time`]'s bit for bit. A sink
+/// that answers `cancelled()` stops the run (e.g. after a failed write).
+pub fn time_streamed(
+    model: &SpurPair,
+    settings: &TimeSettings,
+    monitor: &dyn Monitor,
+    sink: &mut dyn Observer,
+) -> Result<TimeResponse> {
+    settings.validate()?;
+    let span = Span::new(0.0, settings.duration, 1.0 / settings.sample_rate_hz);
     let [q0, v0] = settings
         .initial_state
         .unwrap_or([model.static_deflection(), 0.0]);
-    let mut recorder = Recorder::new(model.output_names(), span.sample_count());
+    let mut tee = Tee {
+        steady: SteadyWindow::new(&model.output_names(), settings.steady_state_from),
+        sink,
+        samples: 0,
+    };
     let outcome = {
         let mut observer = Monitored {
-            inner: &mut recorder,
+            inner: &mut tee,
             monitor,
             label: "spur-pair",
         };
         solve(model, &settings.method, &[q0], &[v0], &span, &mut observer)?
     };
-    let series = Table::from_recorder(&recorder);
     if !outcome.status.is_completed() {
         return Err(Error::Run {
             what: "spur-pair time".into(),
             status: outcome.status,
-            samples: Box::new(series),
+            samples: Box::new(Table::new()),
         });
     }
-    let first = recorder
-        .times
-        .partition_point(|t| *t < settings.steady_state_from);
-    let col = |name: &str| {
-        series
-            .column(name)
-            .map(|c| c[first..].to_vec())
-            .unwrap_or_default()
-    };
-    let (dte, force, contact) = (col("dte"), col("mesh_force"), col("contact"));
-    let f = series_stats(&dte);
-    let fmax = force.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let fmin = force.iter().cloned().fold(f64::INFINITY, f64::min);
-    let loss = contact.iter().filter(|c| **c <= 0.0).count() as f64 / dte.len().max(1) as f64;
+    let w = &tee.steady;
+    let (mean, rms_ac) = w.moments();
     Ok(TimeResponse {
         natural_frequency_hz: model.natural_frequency() / TAU,
         mesh_frequency_hz: model.mesh_frequency / TAU,
@@ -171,16 +284,16 @@ pub fn time(
         static_deflection: model.static_deflection(),
         steady_state_from: settings.steady_state_from,
         method: settings.method.name(),
-        dte_mean: f.mean,
-        dte_rms_ac: f.rms_ac,
-        dte_peak_to_peak: f.max - f.min,
-        mesh_force_max: fmax,
-        mesh_force_min: fmin,
-        dynamic_factor: fmax / model.mean_force,
-        contact_loss_fraction: loss,
-        samples: recorder.len(),
+        dte_mean: mean,
+        dte_rms_ac: rms_ac,
+        dte_peak_to_peak: w.max - w.min,
+        mesh_force_max: w.force_max,
+        mesh_force_min: w.force_min,
+        dynamic_factor: w.force_max / model.mean_force,
+        contact_loss_fraction: w.apart as f64 / w.n.max(1) as f64,
+        samples: tee.samples,
         stats: outcome.stats,
-        series,
+        series: Table::new(),
     })
 }
 
@@ -291,6 +404,37 @@ mod tests {
         assert!(r.dte_rms_ac < 1e-15, "{}", r.dte_rms_ac);
         assert!((r.dte_mean - m.static_deflection()).abs() < 1e-15);
         assert_eq!(r.contact_loss_fraction, 0.0);
+    }
+
+    #[test]
+    fn streamed_statistics_equal_the_two_pass_statistics_of_the_series() {
+        // The one-pass window statistics against `series_stats` (two passes
+        // over the recorded steady window, the definition): mean, extremes
+        // and contact loss bit for bit, the shifted one-pass RMS to round-off.
+        let m = SpurPair::new(SpurPairParams::example()).unwrap();
+        let s = settings(Method::Rk4 { step: 2e-6 });
+        let r = time(&m, &s, &Silent).unwrap();
+        let t = r.series.column("t").unwrap();
+        let first = t.partition_point(|x| *x < s.steady_state_from);
+        let dte = &r.series.column("dte").unwrap()[first..];
+        let two = crate::signal::series_stats(dte);
+        assert_eq!(r.dte_mean.to_bits(), two.mean.to_bits());
+        assert_eq!(r.dte_peak_to_peak.to_bits(), (two.max - two.min).to_bits());
+        assert!(
+            (r.dte_rms_ac - two.rms_ac).abs() <= 1e-12 * two.rms_ac,
+            "{} vs {}",
+            r.dte_rms_ac,
+            two.rms_ac
+        );
+        let mut discard = crate::integrate::Discard;
+        let streamed = time_streamed(&m, &s, &Silent, &mut discard).unwrap();
+        assert_eq!(streamed.dte_rms_ac.to_bits(), r.dte_rms_ac.to_bits());
+        assert_eq!(
+            streamed.dynamic_factor.to_bits(),
+            r.dynamic_factor.to_bits()
+        );
+        assert_eq!(streamed.samples, r.samples);
+        assert_eq!(streamed.series.rows(), 0);
     }
 
     #[test]
