@@ -251,6 +251,21 @@ impl ApvsaScenario {
 
     /// The model parameters in SI, validated.
     pub fn params(&self) -> Result<ApvsaParams> {
+        // Bounds far beyond any actuator, so that a finite value in the file
+        // cannot overflow in SI or break the static solve (issue 14).
+        let g = &self.gears;
+        Checker::new()
+            .within("gears.sun_radius_mm", g.sun_radius_mm, "mm", 0.1, 1e4)
+            .within("gears.planet_radius_mm", g.planet_radius_mm, "mm", 0.1, 1e4)
+            .within("gears.ring_radius_mm", g.ring_radius_mm, "mm", 0.1, 1e4)
+            .within(
+                "spring.pinion_radius_mm",
+                self.spring.pinion_radius_mm,
+                "mm",
+                0.1,
+                1e4,
+            )
+            .finish()?;
         let (g, m, s, l, h, d) = (
             &self.gears,
             &self.mesh,
@@ -349,13 +364,13 @@ impl ApvsaScenario {
             s.angle_amplitude_deg,
             "deg",
         )
-        .positive("stiffness.frequency_hz", s.frequency_hz, "Hz")
+        .within("stiffness.frequency_hz", s.frequency_hz, "Hz", 1e-3, 1e4)
         .require(
-            s.cycles >= 2,
+            (2..=10_000).contains(&s.cycles),
             "stiffness.cycles",
             s.cycles as f64,
             "",
-            ">= 2",
+            "in [2, 10000]",
         );
         Self::run_checks(
             &mut c,

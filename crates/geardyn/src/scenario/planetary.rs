@@ -307,15 +307,77 @@ impl PlanetaryFile {
             ">= 1 [[stage]] table",
         )
         .finite("speed_rpm", self.speed_rpm, "rpm");
+        // Upper and lower bounds far beyond any gearbox, so that a finite
+        // value in the file cannot overflow or underflow in SI (issue 14).
+        c.within("speed_rpm", self.speed_rpm, "rpm", -1e7, 1e7)
+            .within("output_torque_nm", self.output_torque_nm, "N·m", -1e9, 1e9);
         for (j, s) in self.stage.iter().enumerate() {
-            c.positive(&format!("stage[{j}].module_mm"), s.module_mm, "mm")
-                .within(
-                    &format!("stage[{j}].pressure_angle_deg"),
-                    s.pressure_angle_deg,
-                    "deg",
-                    1.0,
-                    59.0,
-                );
+            c.require(
+                s.planets.unwrap_or(1) <= 64,
+                &format!("stage[{j}].planets"),
+                s.planets.unwrap_or(1) as f64,
+                "",
+                "<= 64",
+            )
+            .within(
+                &format!("stage[{j}].sensor_radius_mm"),
+                s.sensor_radius_mm,
+                "mm",
+                1e-3,
+                1e5,
+            )
+            .within(
+                &format!("stage[{j}].sensor_angle_deg"),
+                s.sensor_angle_deg,
+                "deg",
+                -3600.0,
+                3600.0,
+            );
+            for (name, b) in [("sun", &s.sun), ("ring", &s.ring), ("carrier", &s.carrier)] {
+                c.within(&format!("stage[{j}].{name}.mass"), b.mass, "kg", 1e-6, 1e7)
+                    .within(
+                        &format!("stage[{j}].{name}.bearing_stiffness"),
+                        b.bearing_stiffness,
+                        "N/m",
+                        0.0,
+                        1e15,
+                    )
+                    .within(
+                        &format!("stage[{j}].{name}.torsional_stiffness"),
+                        b.torsional_stiffness,
+                        "N·m/rad",
+                        0.0,
+                        1e15,
+                    );
+            }
+            c.within(
+                &format!("stage[{j}].planet.mass"),
+                s.planet.mass,
+                "kg",
+                1e-6,
+                1e7,
+            )
+            .within(
+                &format!("stage[{j}].planet.bearing_stiffness"),
+                s.planet.bearing_stiffness,
+                "N/m",
+                0.0,
+                1e15,
+            );
+            c.within(
+                &format!("stage[{j}].module_mm"),
+                s.module_mm,
+                "mm",
+                0.01,
+                1000.0,
+            )
+            .within(
+                &format!("stage[{j}].pressure_angle_deg"),
+                s.pressure_angle_deg,
+                "deg",
+                1.0,
+                59.0,
+            );
             for (name, m) in [("sun_mesh", &s.sun_mesh), ("ring_mesh", &s.ring_mesh)] {
                 c.within(
                     &format!("stage[{j}].{name}.stiffness_variation"),

@@ -367,6 +367,122 @@ impl RollerScrewScenario {
         let s = &self.support;
         let c = &self.contact;
         let o = &self.operation;
+        // Bounds far beyond any roller screw, so that a finite value in the
+        // file cannot overflow in SI or make the tooth geometry degenerate
+        // before it is checked by name (issue 14).
+        let mut bounds = Checker::new();
+        bounds
+            .require(
+                (1..=64).contains(&g.rollers),
+                "geometry.rollers",
+                g.rollers as f64,
+                "",
+                "in [1, 64]",
+            )
+            .within(
+                "geometry.thread_pitch_mm",
+                g.thread_pitch_mm,
+                "mm",
+                0.01,
+                100.0,
+            )
+            .within(
+                "kinematics.duration",
+                self.kinematics.duration,
+                "s",
+                0.0,
+                1e4,
+            )
+            .within("run.duration", self.run.duration, "s", 0.0, 1e4)
+            .within(
+                "run.sample_rate_hz",
+                self.run.sample_rate_hz,
+                "Hz",
+                1.0,
+                1e9,
+            );
+        for (name, v) in [
+            ("screw_mass", m.screw_mass),
+            ("screw_inertia", m.screw_inertia),
+            ("carrier_mass", m.carrier_mass),
+            ("carrier_inertia", m.carrier_inertia),
+            ("nut_mass", m.nut_mass),
+            ("nut_inertia", m.nut_inertia),
+            ("roller_mass", m.roller_mass),
+            ("roller_inertia", m.roller_inertia),
+        ] {
+            bounds.within(
+                &format!("mass.{name}"),
+                v,
+                if name.ends_with("mass") {
+                    "kg"
+                } else {
+                    "kg·m²"
+                },
+                0.0,
+                1e6,
+            );
+        }
+        bounds.finish()?;
+        Checker::new()
+            .within(
+                "geometry.screw_pitch_diameter_mm",
+                g.screw_pitch_diameter_mm,
+                "mm",
+                0.1,
+                1e4,
+            )
+            .within(
+                "geometry.roller_pitch_diameter_mm",
+                g.roller_pitch_diameter_mm,
+                "mm",
+                0.1,
+                1e4,
+            )
+            .within(
+                "geometry.nut_pitch_diameter_mm",
+                g.nut_pitch_diameter_mm,
+                "mm",
+                0.1,
+                1e4,
+            )
+            .within("geometry.module_mm", g.module_mm, "mm", 0.01, 100.0)
+            .within(
+                "geometry.gear_face_width_mm",
+                g.gear_face_width_mm,
+                "mm",
+                0.01,
+                1e4,
+            )
+            .within(
+                "geometry.addendum_coefficient",
+                g.addendum_coefficient,
+                "",
+                0.3,
+                1.5,
+            )
+            .within(
+                "geometry.dedendum_coefficient",
+                g.dedendum_coefficient,
+                "",
+                0.5,
+                2.0,
+            )
+            .require(
+                (5..=10_000).contains(&g.roller_teeth),
+                "geometry.roller_teeth",
+                g.roller_teeth as f64,
+                "",
+                "in [5, 10000]",
+            )
+            .require(
+                (5..=10_000).contains(&g.ring_teeth),
+                "geometry.ring_teeth",
+                g.ring_teeth as f64,
+                "",
+                "in [5, 10000]",
+            )
+            .finish()?;
         Checker::new()
             .positive(
                 "geometry.screw_pitch_diameter_mm",
