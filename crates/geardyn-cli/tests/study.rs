@@ -188,6 +188,8 @@ fn bad_studies_exit_2_with_the_file_and_field() {
             "{needle}: {err}"
         );
     }
+    // A valid study with a shard index out of range.
+    std::fs::write(&study, STUDY).unwrap();
     let o = geardyn(&[
         "study",
         "run",

@@ -528,50 +528,6 @@ impl ApvsaScenario {
 /// Both filters the identification runs, in report order.
 pub const FILTERS: [FilterKind; 2] = [FilterKind::Unscented, FilterKind::Cubature];
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scenario::from_toml_str;
-
-    #[test]
-    fn example_is_table2() {
-        let s: ApvsaScenario = from_toml_str(EXAMPLE_TOML, "apvsa.toml").unwrap();
-        let p = s.params().unwrap();
-        let t = ApvsaParams::table2();
-        // Field by field within rounding of the mm/µm conversions.
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
-        assert!(
-            close(p.sun_radius, t.sun_radius)
-                && close(p.ring_backlash, t.ring_backlash)
-                && close(p.spring_stiffness, t.spring_stiffness)
-        );
-        assert!(
-            close(p.pinion_radius, t.pinion_radius)
-                && close(p.lever_half_length, t.lever_half_length)
-                && close(p.screw_lead, t.screw_lead)
-        );
-        assert_eq!(p.planets, t.planets);
-        s.stiffness_sweep().unwrap();
-        s.impact_test().unwrap();
-        s.nonlinear_effects().unwrap();
-        s.dynamic_stiffness().unwrap();
-        s.identification().unwrap();
-    }
-
-    #[test]
-    fn errors_name_the_field() {
-        let text = EXAMPLE_TOML.replace("h_mm = 110.0", "h_mm = 250.0");
-        let s: ApvsaScenario = from_toml_str(&text, "x.toml").unwrap();
-        let e = s.impact_test().unwrap_err().to_string();
-        assert!(e.contains("impact.h_mm") && e.contains("250"), "{e}");
-        let bad = EXAMPLE_TOML.replace("[housing]", "[housing]\ncolour = 1");
-        let e = from_toml_str::<ApvsaScenario>(&bad, "x.toml")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("x.toml") && e.contains("colour"), "{e}");
-    }
-}
-
 /// The APVSA parameters' places in the scenario file (issue 14 item 5: a
 /// message names the field as written in the file, in the file's unit).
 const APVSA_FILE_FIELDS: [FileField; 34] = [
@@ -627,3 +583,47 @@ const APVSA_FILE_FIELDS: [FileField; 34] = [
     FileField::si("drive_stiffness", "drive.stiffness", "N·m/rad"),
     FileField::si("drive_damping", "drive.damping", "N·m·s/rad"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::from_toml_str;
+
+    #[test]
+    fn example_is_table2() {
+        let s: ApvsaScenario = from_toml_str(EXAMPLE_TOML, "apvsa.toml").unwrap();
+        let p = s.params().unwrap();
+        let t = ApvsaParams::table2();
+        // Field by field within rounding of the mm/µm conversions.
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        assert!(
+            close(p.sun_radius, t.sun_radius)
+                && close(p.ring_backlash, t.ring_backlash)
+                && close(p.spring_stiffness, t.spring_stiffness)
+        );
+        assert!(
+            close(p.pinion_radius, t.pinion_radius)
+                && close(p.lever_half_length, t.lever_half_length)
+                && close(p.screw_lead, t.screw_lead)
+        );
+        assert_eq!(p.planets, t.planets);
+        s.stiffness_sweep().unwrap();
+        s.impact_test().unwrap();
+        s.nonlinear_effects().unwrap();
+        s.dynamic_stiffness().unwrap();
+        s.identification().unwrap();
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let text = EXAMPLE_TOML.replace("h_mm = 110.0", "h_mm = 250.0");
+        let s: ApvsaScenario = from_toml_str(&text, "x.toml").unwrap();
+        let e = s.impact_test().unwrap_err().to_string();
+        assert!(e.contains("impact.h_mm") && e.contains("250"), "{e}");
+        let bad = EXAMPLE_TOML.replace("[housing]", "[housing]\ncolour = 1");
+        let e = from_toml_str::<ApvsaScenario>(&bad, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.toml") && e.contains("colour"), "{e}");
+    }
+}

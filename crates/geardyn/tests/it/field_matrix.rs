@@ -169,8 +169,8 @@ const NAMING_NOT_YET: &[&str] = &["mechanism"];
 /// The outcome of one case, decided on its own thread.
 enum Outcome {
     Ran,
-    Unnamed(String),
-    Rejected(String),
+    Unnamed,
+    Rejected,
     RunError,
     Failure(String),
 }
@@ -200,13 +200,13 @@ fn decide(model: &'static str, label: &str, doc: toml::Table, field: &str) -> Ou
             let msg = e.to_string();
             if e.is_input() {
                 if !msg.contains(&last) && NAMING_NOT_YET.contains(&model) {
-                    Outcome::Unnamed(msg)
+                    Outcome::Unnamed
                 } else if !msg.contains(&last) {
                     fail(format!("message does not name `{last}`: {msg}"))
                 } else if msg.lines().count() != 1 {
                     fail(format!("not one line: {msg}"))
                 } else {
-                    Outcome::Rejected(msg)
+                    Outcome::Rejected
                 }
             } else if e.run_status().is_some() {
                 Outcome::RunError
@@ -235,8 +235,8 @@ fn check_case(
     });
     match rx.recv_timeout(Duration::from_secs(90)) {
         Ok(Outcome::Ran) => counts.ran += 1,
-        Ok(Outcome::Rejected(_)) => counts.rejected += 1,
-        Ok(Outcome::Unnamed(_)) => {
+        Ok(Outcome::Rejected) => counts.rejected += 1,
+        Ok(Outcome::Unnamed) => {
             counts.rejected += 1;
             counts.unnamed += 1
         }
