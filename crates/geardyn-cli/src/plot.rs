@@ -1,4 +1,6 @@
-//! PNG line plots (plotters, bitmap back-end, embedded DejaVu Sans font).
+//! Line plots as PNG and SVG (plotters' bitmap and SVG back-ends, embedded
+//! DejaVu Sans font), legends outside the data area, marker labels that never
+//! overprint.
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use std::path::Path;
@@ -126,21 +128,106 @@ fn decimate(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// Draws `spec` to the PNG file `path` (1000 × 600), atomically.
-pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
-    register_font();
-    let data: Vec<Vec<(f64, f64)>> = spec
-        .series
-        .iter()
-        .map(|s| decimate(&s.x, &s.y, 1500))
-        .collect();
+/// What a vertical marker line stands for; each kind has its colour and a
+/// legend entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerKind {
+    /// A mesh order `k f_m` (grey).
+    Order,
+    /// A natural frequency (red).
+    Natural,
+    /// A sideband `k f_m ± j f_s` (green).
+    Sideband,
+    /// Any other marker (grey, no legend entry): [`PlotSpec::markers`].
+    Other,
+}
+
+impl MarkerKind {
+    fn colour(self) -> RGBColor {
+        match self {
+            MarkerKind::Order | MarkerKind::Other => RGBColor(110, 110, 110),
+            MarkerKind::Natural => RGBColor(200, 30, 30),
+            MarkerKind::Sideband => RGBColor(40, 150, 60),
+        }
+    }
+    fn legend(self) -> Option<&'static str> {
+        match self {
+            MarkerKind::Order => Some("mesh orders"),
+            MarkerKind::Natural => Some("natural frequencies"),
+            MarkerKind::Sideband => Some("sidebands"),
+            MarkerKind::Other => None,
+        }
+    }
+}
+
+/// A vertical marker line at abscissa `x` with a label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Abscissa (in the plot's x unit).
+    pub x: f64,
+    /// Label drawn at the top of the line (stacked in rows so that no two overlap).
+    pub label: String,
+    /// What it marks.
+    pub kind: MarkerKind,
+}
+
+impl Marker {
+    /// A marker of `kind` at `x`.
+    pub fn new(kind: MarkerKind, x: f64, label: impl Into<String>) -> Self {
+        Marker {
+            x,
+            label: label.into(),
+            kind,
+        }
+    }
+}
+
+/// Amplitudes in decibels re `reference`: `20 log10(a / reference)` [dB],
+/// floored at 120 dB below the largest value (zeros and the noise floor of a
+/// clean simulation would otherwise run to −∞).
+pub fn to_db(a: &[f64], reference: f64) -> Vec<f64> {
+    let peak = a.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let floor = (peak * 1e-6).max(f64::MIN_POSITIVE);
+    a.iter()
+        .map(|v| 20.0 * (v.abs().max(floor) / reference).log10())
+        .collect()
+}
+
+/// Index of the first sample of the window `[x_end - width, x_end]` of an
+/// increasing abscissa `x` (a zoom on the last cycles of a run).
+pub fn last_window(x: &[f64], width: f64) -> usize {
+    match x.last() {
+        Some(end) => x.partition_point(|v| *v < end - width),
+        None => 0,
+    }
+}
+
+const W: u32 = 1000;
+const H: u32 = 600;
+/// Approximate advance of one character of the 13-px label font [px].
+const CHAR_PX: i32 = 7;
+
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+struct LegendEntry {
+    name: String,
+    colour: RGBColor,
+    points: bool,
+}
+
+fn frame(data: &[Vec<(f64, f64)>]) -> Frame {
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
         f64::INFINITY,
         f64::NEG_INFINITY,
     );
-    for d in &data {
+    for d in data {
         for (x, y) in d {
             x0 = x0.min(*x);
             x1 = x1.max(*x);
@@ -160,86 +247,227 @@ pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
         y1 += pad;
     }
     let pad = 0.05 * (y1 - y0);
-    let (y0, y1) = (y0 - pad, y1 + pad);
+    Frame {
+        x0,
+        x1,
+        y0: y0 - pad,
+        y1: y1 + pad,
+    }
+}
+
+/// Greedy rows for labels spanning `[start, end)` pixels (sorted by start):
+/// each goes to the lowest row whose last label ends before it starts;
+/// `None` when all `rows` are taken there (the label is left out, the line stays).
+fn label_rows(spans: &[(i32, i32)], rows: usize) -> Vec<Option<usize>> {
+    let mut ends = vec![i32::MIN; rows];
+    spans
+        .iter()
+        .map(|(s, e)| {
+            let r = ends.iter().position(|end| *end + 4 <= *s)?;
+            ends[r] = *e;
+            Some(r)
+        })
+        .collect()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    spec: &PlotSpec,
+    markers: &[Marker],
+    data: &[Vec<(f64, f64)>],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e}");
+    root.fill(&WHITE).map_err(e)?;
+    let f = frame(data);
+    let mut legend: Vec<LegendEntry> = spec
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name.clone(),
+            colour: COLOURS[i % COLOURS.len()],
+            points: s.points,
+        })
+        .collect();
+    for kind in [MarkerKind::Order, MarkerKind::Natural, MarkerKind::Sideband] {
+        if let (true, Some(name)) = (
+            markers
+                .iter()
+                .any(|m| m.kind == kind && m.x >= f.x0 && m.x <= f.x1),
+            kind.legend(),
+        ) {
+            legend.push(LegendEntry {
+                name: name.into(),
+                colour: kind.colour(),
+                points: false,
+            });
+        }
+    }
+    let show_legend =
+        spec.series.len() > 1 || spec.series.iter().any(|s| !s.name.is_empty()) || legend.len() > 1;
+    // The legend stands in its own strip right of the chart, outside the data.
+    let legend_w = if show_legend {
+        let chars = legend.iter().map(|l| l.name.chars().count()).max().unwrap_or(0) as i32;
+        (chars * 8 + 50).clamp(110, 320) as u32
+    } else {
+        0
+    };
+    let (area, strip) = root.split_horizontally(W - legend_w);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(&spec.title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(f.x0..f.x1, f.y0..f.y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(&spec.x_label)
+        .y_desc(&spec.y_label)
+        .label_style(("sans-serif", 15))
+        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(e)?;
+    let mut shown: Vec<&Marker> = markers
+        .iter()
+        .filter(|m| m.x >= f.x0 && m.x <= f.x1)
+        .collect();
+    shown.sort_by(|a, b| a.x.total_cmp(&b.x));
+    for m in &shown {
+        let style = ShapeStyle::from(&m.kind.colour()).stroke_width(1);
+        chart
+            .draw_series(LineSeries::new(vec![(m.x, f.y0), (m.x, f.y1)], style))
+            .map_err(e)?;
+    }
+    // Labels: centred on their line, in rows of 16 px from the top of the
+    // data area, never overlapping (greedy row assignment in pixels).
+    let spans: Vec<(i32, i32)> = shown
+        .iter()
+        .map(|m| {
+            let (px, _) = chart.backend_coord(&(m.x, f.y1));
+            let w = CHAR_PX * m.label.chars().count() as i32;
+            (px - w / 2, px - w / 2 + w)
+        })
+        .collect();
+    let rows = label_rows(&spans, 4);
+    let (_, top) = chart.backend_coord(&(f.x0, f.y1));
+    for ((m, (s, _)), row) in shown.iter().zip(&spans).zip(rows) {
+        if let Some(r) = row {
+            root.draw(&Text::new(
+                m.label.clone(),
+                (*s, top + 3 + 16 * r as i32),
+                ("sans-serif", 13).into_font().color(&m.kind.colour()),
+            ))
+            .map_err(e)?;
+        }
+    }
+    for (i, (s, d)) in spec.series.iter().zip(data).enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        if s.points {
+            chart
+                .draw_series(d.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+                .map_err(e)?;
+        } else {
+            // Thick polylines are drawn with mitred joins, which overshoot
+            // far past the sharp vertices of a dense spectrum (spikes
+            // below zero); dense curves get a 1-pixel line.
+            let width = if d.len() > 400 { 1 } else { 2 };
+            chart
+                .draw_series(LineSeries::new(
+                    d.iter().copied(),
+                    colour.stroke_width(width),
+                ))
+                .map_err(e)?;
+        }
+    }
+    if show_legend {
+        for (k, l) in legend.iter().enumerate() {
+            let y = 60 + 22 * k as i32;
+            if l.points {
+                strip
+                    .draw(&Circle::new((15, y), 3, l.colour.filled()))
+                    .map_err(e)?;
+            } else {
+                strip
+                    .draw(&PathElement::new(
+                        vec![(5, y), (25, y)],
+                        l.colour.stroke_width(2),
+                    ))
+                    .map_err(e)?;
+            }
+            strip
+                .draw(&Text::new(
+                    l.name.clone(),
+                    (32, y - 7),
+                    ("sans-serif", 14).into_font(),
+                ))
+                .map_err(e)?;
+        }
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// Draws `spec` to the PNG file `path` (1000 × 600) and the same figure as
+/// SVG beside it (`path` with extension `.svg`), atomically.
+pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
+    let markers: Vec<Marker> = spec
+        .markers
+        .iter()
+        .map(|(x, l)| Marker::new(MarkerKind::Other, *x, l.clone()))
+        .collect();
+    plot_marked(path, spec, &markers)
+}
+
+/// [`plot`] with typed markers `markers` (drawn besides `spec.markers`'s
+/// untyped ones): mesh orders, natural frequencies and sidebands in their
+/// colours with a legend entry each.
+pub fn plot_marked(path: &Path, spec: &PlotSpec, markers: &[Marker]) -> Result<()> {
+    register_font();
+    let data: Vec<Vec<(f64, f64)>> = spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let mut all: Vec<Marker> = markers.to_vec();
+    for (x, l) in &spec.markers {
+        let m = Marker::new(MarkerKind::Other, *x, l.clone());
+        if !all.contains(&m) {
+            all.push(m);
+        }
+    }
+    let fail = |e: anyhow::Error| anyhow!("plot {}: {e}", path.display());
     // The bitmap encoder picks the format from the extension: keep `.png`.
     let target = crate::stage::resolve(path);
     let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&spec.title, ("sans-serif", 24))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        chart
-            .configure_mesh()
-            .x_desc(&spec.x_label)
-            .y_desc(&spec.y_label)
-            .label_style(("sans-serif", 15))
-            .y_label_formatter(&|v| tick(*v))
-            .x_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        for (x, label) in &spec.markers {
-            if *x >= x0 && *x <= x1 {
-                let style = ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(1);
-                chart
-                    .draw_series(LineSeries::new(vec![(*x, y0), (*x, y1)], style))
-                    .map_err(|e| anyhow!("{e}"))?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        label.clone(),
-                        (*x, y1 - pad),
-                        ("sans-serif", 14),
-                    )))
-                    .map_err(|e| anyhow!("{e}"))?;
-            }
-        }
-        for (i, (s, d)) in spec.series.iter().zip(&data).enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            if s.points {
-                chart
-                    .draw_series(d.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-                    .map_err(|e| anyhow!("{e}"))?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-            } else {
-                // Thick polylines are drawn with mitred joins, which overshoot
-                // far past the sharp vertices of a dense spectrum (spikes
-                // below zero); dense curves get a 1-pixel line.
-                let width = if d.len() > 400 { 1 } else { 2 };
-                chart
-                    .draw_series(LineSeries::new(
-                        d.iter().copied(),
-                        colour.stroke_width(width),
-                    ))
-                    .map_err(|e| anyhow!("{e}"))?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
-            }
-        }
-        if spec.series.len() > 1 || spec.series.iter().any(|s| !s.name.is_empty()) {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
-        }
-        root.present()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    let drawn = draw(
+        BitMapBackend::new(&tmp, (W, H)).into_drawing_area(),
+        spec,
+        &all,
+        &data,
+    );
+    if let Err(err) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(fail(err));
     }
     std::fs::rename(&tmp, &target).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         anyhow!("plot {}: {e}", path.display())
     })?;
+    let mut svg = String::new();
+    draw(
+        SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area(),
+        spec,
+        &all,
+        &data,
+    )
+    .map_err(fail)?;
+    crate::output::write_atomic(&path.with_extension("svg"), svg.as_bytes())?;
     Ok(())
 }
 
