@@ -2,6 +2,14 @@
 use super::{find_divergence, Observer, Outcome, Span, Stats, Status};
 use crate::system::OdeSystem;
 
+/// Steps between two stop requests ([`Observer::cancelled`]) besides the
+/// ~100 progress reports of a run, so that a long run (hours of simulated
+/// time in 1 % chunks of minutes) stops within a fraction of a second of a
+/// request, e.g. Ctrl-C in Python. A counter test and a virtual call: no
+/// allocation, and the numbers do not change unless the run is stopped.
+/// A power of two, so the `% CANCEL_POLL_STEPS` test is a mask.
+pub(super) const CANCEL_POLL_STEPS: u64 = 2048;
+
 /// Steps between two divergence checks of a fixed-step run (and the last step).
 pub(crate) const DIVERGENCE_CHECK_EVERY: u64 = 16;
 
@@ -183,13 +191,14 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         std::mem::swap(&mut f, &mut f_new);
         t = t_next;
         until_progress -= 1;
-        if until_progress == 0 {
+        let report = until_progress == 0;
+        if report {
             until_progress = progress_every;
             observer.progress((t - span.t0) / (span.t_end - span.t0));
-            if observer.cancelled() {
-                status = Status::Cancelled { t };
-                break;
-            }
+        }
+        if (report || (k + 1) % CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+            status = Status::Cancelled { t };
+            break;
         }
     }
     Outcome {
@@ -197,5 +206,88 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         stats,
         t,
         state: x,
+    }
+}
+
+#[cfg(test)]
+mod cancel_poll_tests {
+    use super::CANCEL_POLL_STEPS;
+    use crate::integrate::{
+        integrate, solve, DormandPrince, Method, Newmark, Observer, Span, Status,
+    };
+    use crate::reference::ForcedOscillator;
+    use crate::system::FirstOrder;
+    use std::cell::Cell;
+
+    /// Asks to stop at the first poll and counts the polls.
+    struct StopAtOnce {
+        polls: Cell<u64>,
+        progress: u64,
+    }
+
+    impl Observer for StopAtOnce {
+        fn observe(&mut self, _t: f64, _outputs: &[f64]) {}
+        fn progress(&mut self, _fraction: f64) {
+            self.progress += 1;
+        }
+        fn cancelled(&self) -> bool {
+            self.polls.set(self.polls.get() + 1);
+            true
+        }
+    }
+
+    #[test]
+    fn a_stop_request_is_seen_within_the_poll_interval_not_only_at_1_percent() {
+        // 10^6 fixed steps: the first 1 % report is at step 10 000, the first
+        // poll at step 2048, where the run must stop (t = 2048 h exactly as
+        // the integrator computes it).
+        let osc = ForcedOscillator::standard();
+        let sys = FirstOrder::new(osc).unwrap();
+        let h = 1e-6;
+        let span = Span::new(0.0, 1.0, 1e-3);
+        for m in [Method::ForwardEuler { step: h }, Method::Rk4 { step: h }] {
+            let mut obs = StopAtOnce {
+                polls: Cell::new(0),
+                progress: 0,
+            };
+            let out = integrate(&sys, &m, &[0.01, 0.0], &span, &mut obs).unwrap();
+            assert_eq!(
+                out.status,
+                Status::Cancelled {
+                    t: CANCEL_POLL_STEPS as f64 * h
+                }
+            );
+            assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        }
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let nm = Method::Newmark(Newmark::average_acceleration(h));
+        let out = solve(&osc, &nm, &[0.01], &[0.0], &span, &mut obs).unwrap();
+        assert!(
+            matches!(out.status, Status::Cancelled { t } if (t - CANCEL_POLL_STEPS as f64 * h).abs() < 1e-12)
+        );
+        assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        // Dormand–Prince: stopped after at most 2048 attempts, long before 1 %.
+        let dp = Method::DormandPrince(DormandPrince {
+            max_step: 1e-5,
+            ..DormandPrince::default()
+        });
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let out = integrate(
+            &sys,
+            &dp,
+            &[0.01, 0.0],
+            &Span::new(0.0, 100.0, 1.0),
+            &mut obs,
+        )
+        .unwrap();
+        assert!(matches!(out.status, Status::Cancelled { .. }));
+        assert!(out.stats.steps + out.stats.rejected_steps <= CANCEL_POLL_STEPS);
+        assert_eq!(obs.polls.get(), 1);
     }
 }
