@@ -181,3 +181,31 @@ impl geardyn::integrate::Monitor for Bar {
             .set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
     }
 }
+
+/// Sample rate `1 / (t[1] − t[0])` [Hz] of an evenly sampled time column
+/// `t` [s]; `None` with fewer than two samples or a non-increasing column.
+pub fn sample_rate_hz(t: &[f64]) -> Option<f64> {
+    match t {
+        [a, b, ..] if b > a => Some(1.0 / (b - a)),
+        _ => None,
+    }
+}
+
+/// Warns on standard error, once per mesh, when a mesh frequency `f` [Hz]
+/// of `meshes` (`(name, f)`) is above the Nyquist frequency `rate_hz / 2`
+/// of the `what` samples (the library's `alias_warnings`: `rate < 2 f`);
+/// the line says where the mesh line lands after sampling and which field
+/// sets the rate.
+pub fn warn_aliasing(what: &str, meshes: &[(String, f64)], rate_hz: f64, rate_field: &str) {
+    let hz: Vec<f64> = meshes.iter().map(|(_, f)| *f).collect();
+    for w in geardyn::model::planetary::alias_warnings(&hz, rate_hz) {
+        info(format!(
+            "warning: {} mesh frequency {:.1} Hz is above the Nyquist frequency {:.1} Hz of the {what} ({rate_field} = {:.1} Hz): its line aliases to {:.1} Hz",
+            meshes[w.stage].0,
+            w.mesh_hz,
+            rate_hz / 2.0,
+            rate_hz,
+            w.alias_hz
+        ));
+    }
+}

@@ -54,9 +54,9 @@ enum Command {
     /// Any gear-driven mechanism from a file of bodies, elements, loads and outputs (docs/mechanisms.md).
     #[command(subcommand)]
     Mechanism(cmd::mechanism::Command),
-    /// Time-varying mesh stiffness of an involute spur pair (external or internal) by the potential energy method.
+    /// Time-varying mesh stiffness [N/m] of an involute spur pair (external or internal) against mesh position by the potential energy method, and the Hertzian thread stiffness [N/m] (seed 002 §4).
     MeshStiffness(cmd::roller_screw::MeshStiffnessArgs),
-    /// Amplitude spectrum, peaks and condition-monitoring features of a CSV column.
+    /// Amplitude spectrum (in the column's unit, and dB), peaks [Hz], mesh orders and condition-monitoring features of a CSV column (any measured or simulated signal; no seed figure).
     Spectrum(cmd::spectrum::Args),
     /// Run the seed reproductions and write report.md and report.json (seed numbers beside ours).
     Reproduce {

@@ -17,6 +17,8 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Draw markers instead of a line.
     pub points: bool,
+    /// Marker radius [px] of a marker series.
+    pub radius: u32,
 }
 
 impl Series {
@@ -27,6 +29,7 @@ impl Series {
             x,
             y,
             points: false,
+            radius: 3,
         }
     }
     /// A marker series.
@@ -37,6 +40,7 @@ impl Series {
             x,
             y,
             points: true,
+            radius: 3,
         }
     }
 }
@@ -316,7 +320,8 @@ where
     } else {
         0
     };
-    let (area, strip) = root.split_horizontally(W - legend_w);
+    let (width, _) = root.dim_in_pixel();
+    let (area, strip) = root.split_horizontally(width - legend_w);
     let mut chart = ChartBuilder::on(&area)
         .caption(&spec.title, ("sans-serif", 22))
         .margin(15)
@@ -355,12 +360,14 @@ where
         })
         .collect();
     let rows = label_rows(&spans, 4);
+    // Labels are drawn on `root`, whose coordinates start at its base pixel.
+    let (bx, by) = root.get_base_pixel();
     let (_, top) = chart.backend_coord(&(f.x0, f.y1));
     for ((m, (s, _)), row) in shown.iter().zip(&spans).zip(rows) {
         if let Some(r) = row {
             root.draw(&Text::new(
                 m.label.clone(),
-                (*s, top + 3 + 16 * r as i32),
+                (*s - bx, top - by + 3 + 16 * r as i32),
                 ("sans-serif", 13).into_font().color(&m.kind.colour()),
             ))
             .map_err(e)?;
@@ -370,7 +377,10 @@ where
         let colour = COLOURS[i % COLOURS.len()];
         if s.points {
             chart
-                .draw_series(d.iter().map(|p| Circle::new(*p, 3, colour.filled())))
+                .draw_series(
+                    d.iter()
+                        .map(|p| Circle::new(*p, s.radius.max(1), colour.filled())),
+                )
                 .map_err(e)?;
         } else {
             // Thick polylines are drawn with mitred joins, which overshoot
@@ -409,19 +419,13 @@ where
                 .map_err(e)?;
         }
     }
-    root.present().map_err(e)?;
     Ok(())
 }
 
 /// Draws `spec` to the PNG file `path` (1000 × 600) and the same figure as
 /// SVG beside it (`path` with extension `.svg`), atomically.
 pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
-    let markers: Vec<Marker> = spec
-        .markers
-        .iter()
-        .map(|(x, l)| Marker::new(MarkerKind::Other, *x, l.clone()))
-        .collect();
-    plot_marked(path, spec, &markers)
+    plot_marked(path, spec, &[])
 }
 
 /// [`plot`] with typed markers `markers` (drawn besides `spec.markers`'s
@@ -441,16 +445,51 @@ pub fn plot_marked(path: &Path, spec: &PlotSpec, markers: &[Marker]) -> Result<(
             all.push(m);
         }
     }
+    render(path, spec, &all, &data)
+}
+
+/// One panel of a figure: its spec, typed markers and prepared data.
+struct Panel<'a> {
+    spec: &'a PlotSpec,
+    markers: &'a [Marker],
+    data: Vec<Vec<(f64, f64)>>,
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    panels: &[Panel],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, p) in areas.into_iter().zip(panels) {
+        draw(area, p.spec, p.markers, &p.data)?;
+    }
+    root.present().map_err(|e| anyhow!("{e}"))
+}
+
+/// Draws `panels` stacked top to bottom, each 1000 × 600, to the PNG `path`
+/// and the SVG beside it (`path` with extension `.svg`), both through the
+/// output folder's staging.
+fn render(path: &Path, spec: &PlotSpec, all: &[Marker], data: &[Vec<(f64, f64)>]) -> Result<()> {
+    render_panels(
+        path,
+        &[Panel {
+            spec,
+            markers: all,
+            data: data.to_vec(),
+        }],
+    )
+}
+
+fn render_panels(path: &Path, panels: &[Panel]) -> Result<()> {
+    let size = (W, H * panels.len() as u32);
     let fail = |e: anyhow::Error| anyhow!("plot {}: {e}", path.display());
     // The bitmap encoder picks the format from the extension: keep `.png`.
     let target = crate::stage::resolve(path);
     let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
-    let drawn = draw(
-        BitMapBackend::new(&tmp, (W, H)).into_drawing_area(),
-        spec,
-        &all,
-        &data,
-    );
+    let drawn = draw_panels(BitMapBackend::new(&tmp, size).into_drawing_area(), panels);
     if let Err(err) = drawn {
         let _ = std::fs::remove_file(&tmp);
         return Err(fail(err));
@@ -460,15 +499,68 @@ pub fn plot_marked(path: &Path, spec: &PlotSpec, markers: &[Marker]) -> Result<(
         anyhow!("plot {}: {e}", path.display())
     })?;
     let mut svg = String::new();
-    draw(
-        SVGBackend::with_string(&mut svg, (W, H)).into_drawing_area(),
-        spec,
-        &all,
-        &data,
+    draw_panels(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        panels,
     )
     .map_err(fail)?;
     crate::output::write_atomic(&path.with_extension("svg"), svg.as_bytes())?;
     Ok(())
+}
+
+/// A time series figure of two panels: the whole run on top and, below it,
+/// the window of the last `window` [x units] of the same series (the last
+/// few mesh cycles, which the whole run draws as a solid band).
+pub fn plot_zoomed(path: &Path, spec: &PlotSpec, window: f64, zoom_title: &str) -> Result<()> {
+    register_font();
+    let whole: Vec<Vec<(f64, f64)>> = spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let zoom_spec = PlotSpec {
+        title: zoom_title.into(),
+        series: spec
+            .series
+            .iter()
+            .map(|s| {
+                let k = last_window(&s.x, window);
+                Series {
+                    x: s.x[k..].to_vec(),
+                    y: s.y[k.min(s.y.len())..].to_vec(),
+                    ..s.clone()
+                }
+            })
+            .collect(),
+        ..spec.clone()
+    };
+    let zoom: Vec<Vec<(f64, f64)>> = zoom_spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let untyped = |sp: &PlotSpec| -> Vec<Marker> {
+        sp.markers
+            .iter()
+            .map(|(x, l)| Marker::new(MarkerKind::Other, *x, l.clone()))
+            .collect()
+    };
+    let (m0, m1) = (untyped(spec), untyped(&zoom_spec));
+    render_panels(
+        path,
+        &[
+            Panel {
+                spec,
+                markers: &m0,
+                data: whole,
+            },
+            Panel {
+                spec: &zoom_spec,
+                markers: &m1,
+                data: zoom,
+            },
+        ],
+    )
 }
 
 /// Shorthand: a plot of `series` with a title and axis labels.
@@ -493,7 +585,7 @@ pub fn line_plot(
 
 /// A scatter plot of every point of `series` (no decimation: a bifurcation
 /// diagram or a Poincaré map is the cloud itself), markers of `radius`
-/// pixels, to the PNG file `path` (1000 × 600), atomically.
+/// pixels, to the PNG file `path` (1000 × 600) and its SVG, atomically.
 pub fn scatter_plot(
     path: &Path,
     title: &str,
@@ -503,83 +595,30 @@ pub fn scatter_plot(
     radius: u32,
 ) -> Result<()> {
     register_font();
-    let finite = |s: &Series| {
-        s.x.iter()
-            .zip(&s.y)
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .map(|(x, y)| (*x, *y))
-            .collect::<Vec<(f64, f64)>>()
+    let series: Vec<Series> = series
+        .into_iter()
+        .map(|s| Series {
+            points: true,
+            radius: radius.max(1),
+            ..s
+        })
+        .collect();
+    let data: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(x, y)| (*x, *y))
+                .collect()
+        })
+        .collect();
+    let spec = PlotSpec {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        series,
+        markers: vec![],
     };
-    let data: Vec<Vec<(f64, f64)>> = series.iter().map(finite).collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (x, y) in data.iter().flatten() {
-        x0 = x0.min(*x);
-        x1 = x1.max(*x);
-        y0 = y0.min(*y);
-        y1 = y1.max(*y);
-    }
-    if !x0.is_finite() {
-        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
-    }
-    if x1 <= x0 {
-        let pad = x0.abs().max(1e-12);
-        x0 -= pad;
-        x1 += pad;
-    }
-    if y1 <= y0 {
-        let pad = y0.abs().max(1e-12);
-        y0 -= pad;
-        y1 += pad;
-    }
-    let (px, py) = (0.02 * (x1 - x0), 0.05 * (y1 - y0));
-    let (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
-    let tmp = crate::output::temporary_path(path, "tmp.png");
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 24))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .label_style(("sans-serif", 15))
-            .y_label_formatter(&|v| tick(*v))
-            .x_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        for (i, (s, d)) in series.iter().zip(&data).enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            let r = radius.max(1);
-            chart
-                .draw_series(d.iter().map(|p| Circle::new(*p, r, colour.filled())))
-                .map_err(|e| anyhow!("{e}"))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-        }
-        if series.len() > 1 || series.iter().any(|s| !s.name.is_empty()) {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
-        }
-        root.present()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-    Ok(())
+    render(path, &spec, &[], &data)
 }

@@ -22,17 +22,17 @@ pub const EXAMPLES: [(&str, &str); 3] = geardyn::scenario::mechanism::EXAMPLES;
 /// Analyses of a mechanism file.
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
-    /// Natural modes about the static equilibrium (or q = 0): frequencies, shapes, kinetic-energy split per body, damped modes; with [mechanism.frame] gyroscopic modes at carrier speeds and the first instability (modes.csv, summary.json, plot).
+    /// Natural modes about the static equilibrium (or q = 0): frequencies, shapes, kinetic-energy split per body, damped modes; with [mechanism.frame] gyroscopic modes at carrier speeds and the first instability; frequencies [Hz], shapes in the coordinates' units [m or rad] (modes.csv, summary.json, plot). Your own model: no seed figure.
     Modes {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Time response from the static equilibrium with the file's [solver]: every [[output]] (time.csv, summary.json, plots).
+    /// Time response from the static equilibrium with the file's [solver]: every [[output]] against t [s], in the output's unit ([m], [rad], [N], [N·m], ...; time.csv, summary.json, plots). Your own model: no seed figure.
     Time {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Frequency response: speed or load frequency swept up then down with continuation; RMS, amplitude and contact loss of the [sweep] output per point (sweep.csv, summary.json, plot).
+    /// Frequency response: speed or load frequency swept up then down with continuation; RMS, amplitude and contact loss of the [sweep] output per point against speed [rpm] or frequency [Hz] (sweep.csv, summary.json, plot). Your own model: no seed figure.
     Sweep {
         #[command(flatten)]
         common: CommonArgs,

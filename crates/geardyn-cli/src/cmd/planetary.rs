@@ -4,7 +4,7 @@ use crate::common::{
     info, input_error, lib_error, load_params, out_dir, prepare_out_dir, Bar, CommonArgs,
 };
 use crate::output::{emit_json, write_json, write_result, write_tables};
-use crate::plot::{line_plot, plot, PlotSpec, Series};
+use crate::plot::{line_plot, plot, plot_marked, to_db, Marker, MarkerKind, PlotSpec, Series};
 use crate::report::Figure;
 use anyhow::Result;
 use geardyn::analysis::planetary as an;
@@ -29,7 +29,7 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Campbell diagram (natural frequencies [Hz] against input speed [rpm] with mesh-frequency orders) and a slow run-up.
+    /// Campbell diagram (natural frequencies [Hz] against input speed [rpm] with mesh-frequency orders, crossings = predicted resonances) and a slow run-up (RMS housing acceleration [m/s²] against speed [rpm]). Extends seed 001 (modes of Table 1 at the mean stiffness; the seed has no Campbell figure).
     Campbell {
         #[command(flatten)]
         common: CommonArgs,
@@ -236,22 +236,57 @@ pub fn write_time(dir: &Path, r: &TransientResult) -> Result<Vec<Figure>> {
     let hz = sp.column("hz").unwrap_or(&[]);
     let fmax = 3.5 * r.mesh_hz.iter().cloned().fold(0.0, f64::max);
     let m = hz.iter().take_while(|&&f| f <= fmax).count();
-    let mut markers = Vec::new();
+    let mut orders = Vec::new();
     for (j, &f) in r.mesh_hz.iter().enumerate() {
         for k in 1..=3 {
-            markers.push((k as f64 * f, format!("{k}×f_m{}", j + 1)));
+            orders.push(Marker::new(
+                MarkerKind::Order,
+                k as f64 * f,
+                format!("{k}×f_m{}", j + 1),
+            ));
         }
     }
     for (name, amp) in sp.iter().skip(1) {
-        plot(
+        // The computed sidebands of this channel: f_m ± j·|f_s − f_c|.
+        let mut markers = orders.clone();
+        if let Some(ch) = r.spectra.iter().find(|c| c.channel == name) {
+            for sb in &ch.mesh_sidebands {
+                for (sign, side) in [(-1.0, &sb.sidebands.lower), (1.0, &sb.sidebands.upper)] {
+                    for (j, p) in side.iter().enumerate() {
+                        if p.is_some() {
+                            let k = (j + 1) as f64;
+                            markers.push(Marker::new(
+                                MarkerKind::Sideband,
+                                sb.mesh_hz + sign * k * sb.spacing_hz,
+                                format!("{}{}", if sign < 0.0 { "−" } else { "+" }, j + 1),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        let (f, a) = (hz[..m].to_vec(), amp[..m].to_vec());
+        plot_marked(
             &dir.join(format!("spectrum_{name}.png")),
             &PlotSpec {
                 title: format!("Steady-state spectrum of {name}"),
                 x_label: "f [Hz]".into(),
                 y_label: "amplitude [m/s²]".into(),
-                series: vec![Series::line(name, hz[..m].to_vec(), amp[..m].to_vec())],
-                markers: markers.clone(),
+                series: vec![Series::line(name, f.clone(), a.clone())],
+                markers: vec![],
             },
+            &markers,
+        )?;
+        plot_marked(
+            &dir.join(format!("spectrum_{name}_db.png")),
+            &PlotSpec {
+                title: format!("Steady-state spectrum of {name}, dB re 1 m/s²"),
+                x_label: "f [Hz]".into(),
+                y_label: "amplitude [dB re 1 m/s²]".into(),
+                series: vec![Series::line(name, f, to_db(&a, 1.0))],
+                markers: vec![],
+            },
+            &markers,
         )?;
     }
     Ok(vec![
@@ -259,6 +294,7 @@ pub fn write_time(dir: &Path, r: &TransientResult) -> Result<Vec<Figure>> {
         Figure::new("input_output_acceleration.png", "io"),
         Figure::new("mesh_forces_stage1.png", "forces"),
         Figure::new("spectrum_s1_ring_sensor_acc.png", "spectrum"),
+        Figure::new("spectrum_s1_ring_sensor_acc_db.png", "spectrum (dB)"),
     ])
 }
 

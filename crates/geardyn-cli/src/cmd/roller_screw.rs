@@ -2,7 +2,9 @@
 //! `geardyn mesh-stiffness` (seed 002).
 use crate::common::{info, lib_error, load_params, out_dir, CommonArgs};
 use crate::output::{emit_json, write_result};
-use crate::plot::{line_plot, plot, PlotSpec, Series};
+use crate::plot::{
+    line_plot, plot, plot_marked, plot_zoomed, to_db, Marker, MarkerKind, PlotSpec, Series,
+};
 use crate::report::Figure;
 use anyhow::Result;
 use geardyn::analysis::roller_screw::{
@@ -33,12 +35,12 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Chipped roller-gear tooth and pitted screw flank against the healthy screw: spectra, sidebands, features.
+    /// Chipped roller-gear tooth and pitted screw flank against the healthy screw: nut acceleration spectra [m/s²] against f [Hz], sidebands, features (RMS [m/s²], crest factor and kurtosis [-]). The seed's §6 outlook (no seed figure).
     Fault {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Natural modes [Hz] of the loaded screw with every flank in contact (linearised; undamped and damped, non-symmetric K).
+    /// Natural modes [Hz] of the loaded screw with every flank in contact (linearised; undamped and damped, non-symmetric K). Not a seed table: seed 002 reports no modes.
     Modes {
         #[command(flatten)]
         common: CommonArgs,
@@ -77,7 +79,25 @@ macro_rules! analysis {
 pub fn run(cmd: Command) -> Result<()> {
     match cmd {
         Command::Kinematics { common } => analysis!(common, an::kinematics, write_kinematics),
-        Command::Vibration { common } => analysis!(common, an::vibration, write_vibration),
+        Command::Vibration { common } => {
+            let (s, label, dir) = load(&common)?;
+            let r = an::vibration(&s).map_err(lib_error(&label))?;
+            if let Some(rate) = crate::common::sample_rate_hz(&r.times) {
+                crate::common::warn_aliasing(
+                    "nut acceleration",
+                    &[("the roller–ring".into(), r.mesh_frequency_hz)],
+                    rate,
+                    "run.sample_rate_hz",
+                );
+            }
+            if let Some(d) = &dir {
+                write_vibration(d, &r)?;
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            }
+        }
         Command::ClearanceSweep { common } => {
             analysis!(common, an::clearance_sweep, write_clearance_sweep)
         }
@@ -132,19 +152,25 @@ pub fn write_kinematics(dir: &Path, r: &KinematicsResult) -> Result<Vec<Figure>>
 
 fn draw_vibration(dir: &Path, v: &VibrationResult, tag: &str) -> Result<Vec<Figure>> {
     let t_ms: Vec<f64> = v.times.iter().map(|t| t * 1e3).collect();
-    line_plot(
+    // Beside the whole window, its last five mesh periods [ms].
+    plot_zoomed(
         &dir.join(format!("{tag}acceleration.png")),
-        "Nut acceleration (steady state)",
-        "t [ms]",
-        "acceleration [m/s²]",
-        vec![
-            Series::line(
-                "circumferential r_N θ̈_N",
-                t_ms.clone(),
-                v.circumferential_acceleration.clone(),
-            ),
-            Series::line("axial z̈_N", t_ms, v.axial_acceleration.clone()),
-        ],
+        &PlotSpec {
+            title: "Nut acceleration (steady state)".into(),
+            x_label: "t [ms]".into(),
+            y_label: "acceleration [m/s²]".into(),
+            series: vec![
+                Series::line(
+                    "circumferential r_N θ̈_N",
+                    t_ms.clone(),
+                    v.circumferential_acceleration.clone(),
+                ),
+                Series::line("axial z̈_N", t_ms, v.axial_acceleration.clone()),
+            ],
+            markers: vec![],
+        },
+        5.0 / v.mesh_frequency_hz * 1e3,
+        "Nut acceleration, last 5 mesh cycles",
     )?;
     let fmax = (4.0 * v.mesh_frequency_hz).min(
         v.circumferential_spectrum
@@ -163,27 +189,43 @@ fn draw_vibration(dir: &Path, v: &VibrationResult, tag: &str) -> Result<Vec<Figu
         ("axial", &v.axial_spectrum),
     ] {
         let file = format!("{tag}{name}_spectrum.png");
-        plot(
+        let markers: Vec<Marker> = (1..=4)
+            .map(|k| {
+                let label = if k == 1 {
+                    format!("f_m = {:.0} Hz", v.mesh_frequency_hz)
+                } else {
+                    format!("{k}×f_m")
+                };
+                Marker::new(MarkerKind::Order, k as f64 * v.mesh_frequency_hz, label)
+            })
+            .collect();
+        let f = spec.frequencies_hz[..keep].to_vec();
+        let a = spec.amplitude[..keep].to_vec();
+        plot_marked(
             &dir.join(&file),
             &PlotSpec {
                 title: format!("Spectrum of the nut {name} acceleration (Hann)"),
                 x_label: "f [Hz]".into(),
                 y_label: "amplitude [m/s²]".into(),
-                series: vec![Series::line(
-                    name,
-                    spec.frequencies_hz[..keep].to_vec(),
-                    spec.amplitude[..keep].to_vec(),
-                )],
-                markers: vec![
-                    (
-                        v.mesh_frequency_hz,
-                        format!("f_m = {:.0} Hz", v.mesh_frequency_hz),
-                    ),
-                    (2.0 * v.mesh_frequency_hz, "2 f_m".into()),
-                ],
+                series: vec![Series::line(name, f.clone(), a.clone())],
+                markers: vec![],
             },
+            &markers,
         )?;
         figs.push(Figure::new(&file, &format!("{name} spectrum")));
+        let file_db = format!("{tag}{name}_spectrum_db.png");
+        plot_marked(
+            &dir.join(&file_db),
+            &PlotSpec {
+                title: format!("Spectrum of the nut {name} acceleration (Hann), dB re 1 m/s²"),
+                x_label: "f [Hz]".into(),
+                y_label: "amplitude [dB re 1 m/s²]".into(),
+                series: vec![Series::line(name, f, to_db(&a, 1.0))],
+                markers: vec![],
+            },
+            &markers,
+        )?;
+        figs.push(Figure::new(&file_db, &format!("{name} spectrum (dB)")));
     }
     Ok(figs)
 }

@@ -2,7 +2,7 @@
 //! peak, largest peaks and condition-monitoring features of one CSV column.
 use crate::common::{input_error, prepare_out_dir};
 use crate::output::{emit_json, write_json, write_tables};
-use crate::plot::{line_plot, Series};
+use crate::plot::{plot_marked, to_db, Marker, MarkerKind, PlotSpec, Series};
 use anyhow::Result;
 use geardyn::analysis::signal::SpectrumSettings;
 use geardyn::signal::Window;
@@ -45,9 +45,14 @@ pub struct Args {
     pub from: f64,
     /// Reference frequency of the order column, e.g. a mesh frequency [Hz]
     /// (default: the dominant line).
-    #[arg(long)]
+    /// Marked as the mesh orders k·f_m on the plots; a warning when it is
+    /// above the Nyquist frequency.
+    #[arg(long, value_name = "F")]
     pub mesh_hz: Option<f64>,
-    /// Output folder for spectrum.csv, spectrum.png and spectrum.json.
+    /// Mesh orders k = 1 … N marked on the plots (with --mesh-hz) [-].
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub orders: usize,
+    /// Output folder for spectrum.csv, spectrum.png (linear), spectrum_db.png (dB re 1 unit of the column), their SVGs and spectrum.json.
     #[arg(short = 'o', long = "out")]
     pub out: Option<PathBuf>,
     /// Print one JSON document on standard output.
@@ -143,21 +148,64 @@ pub fn run(args: Args) -> Result<()> {
         window,
         reference_hz: args.mesh_hz,
     };
+    if let Some(f) = args.mesh_hz {
+        if !(f > 0.0 && f.is_finite()) {
+            return Err(input_error(format!(
+                "--mesh-hz = {f} Hz: must be finite and > 0"
+            )));
+        }
+        crate::common::warn_aliasing(
+            &format!("column {}", args.column),
+            &[("the".into(), f)],
+            fs,
+            "its sample rate",
+        );
+    }
+    if args.orders > 100 {
+        return Err(input_error(format!(
+            "--orders = {}: must be in 0 ..= 100",
+            args.orders
+        )));
+    }
     let r = geardyn::analysis::signal::spectrum(x, &settings)
         .map_err(|e| input_error(format!("{label}: column {}: {e}", args.column)))?;
     if let Some(dir) = &args.out {
         prepare_out_dir(dir)?;
         write_tables(dir, &r)?;
-        line_plot(
-            &dir.join("spectrum.png"),
-            &format!("Amplitude spectrum of {}", args.column),
-            "f [Hz]",
-            "amplitude",
-            vec![Series::line(
+        let markers: Vec<Marker> = match args.mesh_hz {
+            Some(f) => (1..=args.orders)
+                .map(|k| Marker::new(MarkerKind::Order, k as f64 * f, format!("{k}×f_m")))
+                .collect(),
+            None => vec![],
+        };
+        let spec = |title: String, y_label: &str, y: Vec<f64>| PlotSpec {
+            title,
+            x_label: "f [Hz]".into(),
+            y_label: y_label.into(),
+            series: vec![Series::line(
                 &args.column,
                 r.spectrum.frequencies_hz.clone(),
-                r.spectrum.amplitude.clone(),
+                y,
             )],
+            markers: vec![],
+        };
+        plot_marked(
+            &dir.join("spectrum.png"),
+            &spec(
+                format!("Amplitude spectrum of {}", args.column),
+                "amplitude [unit of the column]",
+                r.spectrum.amplitude.clone(),
+            ),
+            &markers,
+        )?;
+        plot_marked(
+            &dir.join("spectrum_db.png"),
+            &spec(
+                format!("Amplitude spectrum of {}, dB re 1", args.column),
+                "amplitude [dB re 1 unit of the column]",
+                to_db(&r.spectrum.amplitude, 1.0),
+            ),
+            &markers,
         )?;
         write_json(&dir.join("spectrum.json"), &r)?;
     }

@@ -1,7 +1,10 @@
 //! `geardyn spur-pair <time|sweep|spectrum|bifurcation>`: parse, call the library, write, draw.
 use crate::common::{info, lib_error, load_params, out_dir, Bar, CommonArgs};
 use crate::output::{emit_json, write_result};
-use crate::plot::{line_plot, plot, scatter_plot, PlotSpec, Series};
+use crate::plot::{
+    line_plot, plot, plot_marked, plot_zoomed, scatter_plot, to_db, Marker, MarkerKind, PlotSpec,
+    Series,
+};
 use crate::report::Figure;
 use anyhow::Result;
 use geardyn::analysis::spur_pair as an;
@@ -18,7 +21,7 @@ pub const EXAMPLE_TOML: &str = geardyn::scenario::spur_pair::EXAMPLE_TOML;
 /// Analyses of the single-DOF spur pair.
 #[derive(Debug, clap::Subcommand)]
 pub enum Command {
-    /// Time response at the scenario's speed: DTE [m], mesh force [N], contact state; steady-state statistics and the dynamic factor F_max/F_m (CSV, summary.json, plots).
+    /// Time response at the scenario's speed: DTE [m], mesh force [N], contact state; steady-state statistics and the dynamic factor F_max/F_m [-] (CSV, summary.json, plots: the whole run and its last mesh cycles). Core model, no seed figure.
     Time {
         #[command(flatten)]
         common: CommonArgs,
@@ -28,7 +31,7 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
-    /// Amplitude spectrum [m] of the steady-state DTE, with the mesh frequency [Hz] and its harmonics marked.
+    /// Amplitude spectrum [m, and dB re 1 µm] of the steady-state DTE against f [Hz], the mesh orders k·f_m and the natural frequency marked; warns when f_m is above the Nyquist frequency. Core model, no seed figure.
     Spectrum {
         #[command(flatten)]
         common: CommonArgs,
@@ -51,6 +54,7 @@ pub fn run(cmd: Command) -> Result<()> {
             let (s, label) = load(&common)?;
             let dir = out_dir(&common)?;
             let r = an::time(&s, &Bar::new()).map_err(lib_error(&label))?;
+            warn_time_alias(&r);
             if let Some(dir) = dir {
                 write_time(&dir, &r)?;
                 info(format!("wrote {}", dir.display()));
@@ -249,6 +253,18 @@ pub fn poincare_plot(
     )
 }
 
+/// The aliasing warning of the time record (`run.sample_rate_hz` against f_m).
+fn warn_time_alias(r: &TimeResponse) {
+    if let Some(rate) = crate::common::sample_rate_hz(r.series.column("t").unwrap_or(&[])) {
+        crate::common::warn_aliasing(
+            "recorded DTE",
+            &[("the".into(), r.mesh_frequency_hz)],
+            rate,
+            "run.sample_rate_hz",
+        );
+    }
+}
+
 fn warn_alias(r: &SpectrumResponse) {
     if r.mesh_frequency_aliased {
         info(format!(
@@ -267,29 +283,45 @@ pub fn write_time(dir: &Path, r: &TimeResponse) -> Result<Vec<Figure>> {
 fn draw_time(dir: &Path, r: &TimeResponse) -> Result<Vec<Figure>> {
     let col = |n: &str| r.series.column(n).unwrap_or(&[]).to_vec();
     let t_ms: Vec<f64> = col("t").iter().map(|t| t * 1e3).collect();
-    line_plot(
+    // The zoom: the last ZOOM_CYCLES mesh periods [ms].
+    let window_ms = ZOOM_CYCLES / r.mesh_frequency_hz * 1e3;
+    let zoom = format!("last {ZOOM_CYCLES} mesh cycles");
+    plot_zoomed(
         &dir.join("dte.png"),
-        "Dynamic transmission error",
-        "t [ms]",
-        "DTE [µm]",
-        vec![Series::line(
-            "dte",
-            t_ms.clone(),
-            col("dte").iter().map(|x| x * 1e6).collect(),
-        )],
+        &PlotSpec {
+            title: "Dynamic transmission error".into(),
+            x_label: "t [ms]".into(),
+            y_label: "DTE [µm]".into(),
+            series: vec![Series::line(
+                "dte",
+                t_ms.clone(),
+                col("dte").iter().map(|x| x * 1e6).collect(),
+            )],
+            markers: vec![],
+        },
+        window_ms,
+        &format!("Dynamic transmission error, {zoom}"),
     )?;
-    line_plot(
+    plot_zoomed(
         &dir.join("mesh_force.png"),
-        "Mesh force",
-        "t [ms]",
-        "F [N]",
-        vec![Series::line("mesh force", t_ms, col("mesh_force"))],
+        &PlotSpec {
+            title: "Mesh force".into(),
+            x_label: "t [ms]".into(),
+            y_label: "F [N]".into(),
+            series: vec![Series::line("mesh force", t_ms, col("mesh_force"))],
+            markers: vec![],
+        },
+        window_ms,
+        &format!("Mesh force, {zoom}"),
     )?;
     Ok(vec![
-        Figure::new("dte.png", "DTE"),
-        Figure::new("mesh_force.png", "mesh force"),
+        Figure::new("dte.png", "DTE: whole run and its last mesh cycles"),
+        Figure::new("mesh_force.png", "mesh force: whole run and its last mesh cycles"),
     ])
 }
+
+/// Mesh periods in the zoomed panel of the time plots.
+const ZOOM_CYCLES: f64 = 5.0;
 
 /// `sweep.csv`, `summary.json`, `sweep.png`.
 pub fn write_sweep(dir: &Path, r: &SweepResult) -> Result<Vec<Figure>> {
@@ -315,31 +347,49 @@ pub fn write_sweep(dir: &Path, r: &SweepResult) -> Result<Vec<Figure>> {
     Ok(vec![Figure::new("sweep.png", "sweep")])
 }
 
-/// The time outputs plus `spectrum.csv` and `spectrum.png`.
+/// The time outputs plus `spectrum.csv`, `spectrum.png` (linear amplitude)
+/// and `spectrum_db.png` (dB re 1 µm), both with the mesh orders `k f_m`
+/// and the natural frequency marked.
 pub fn write_spectrum(dir: &Path, r: &SpectrumResponse) -> Result<Vec<Figure>> {
     write_result(dir, r)?;
     let mut figs = draw_time(dir, &r.time)?;
-    let fs = r.sample_rate_hz;
     let mesh_hz = r.mesh_frequency_hz;
-    let fmax = (6.0 * mesh_hz).min(fs / 2.0);
+    let fmax = (6.0 * mesh_hz).min(r.nyquist_hz);
     let sp = &r.spectrum;
     let keep = sp.frequencies_hz.partition_point(|f| *f <= fmax);
-    plot(
+    let mut markers: Vec<Marker> = (1..=5)
+        .map(|k| Marker::new(MarkerKind::Order, k as f64 * mesh_hz, format!("{k}×f_m")))
+        .collect();
+    markers.push(Marker::new(
+        MarkerKind::Natural,
+        r.natural_frequency_hz,
+        format!("f_n {:.0} Hz", r.natural_frequency_hz),
+    ));
+    let f = sp.frequencies_hz[..keep].to_vec();
+    let um: Vec<f64> = sp.amplitude[..keep].iter().map(|a| a * 1e6).collect();
+    plot_marked(
         &dir.join("spectrum.png"),
         &PlotSpec {
             title: "Spectrum of the steady-state DTE (Hann)".into(),
             x_label: "f [Hz]".into(),
             y_label: "amplitude [µm]".into(),
-            series: vec![Series::line(
-                "dte",
-                sp.frequencies_hz[..keep].to_vec(),
-                sp.amplitude[..keep].iter().map(|a| a * 1e6).collect(),
-            )],
-            markers: (1..=5)
-                .map(|k| (k as f64 * mesh_hz, format!("{k}×f_m")))
-                .collect(),
+            series: vec![Series::line("dte", f.clone(), um.clone())],
+            markers: vec![],
         },
+        &markers,
     )?;
+    plot_marked(
+        &dir.join("spectrum_db.png"),
+        &PlotSpec {
+            title: "Spectrum of the steady-state DTE (Hann), dB re 1 µm".into(),
+            x_label: "f [Hz]".into(),
+            y_label: "amplitude [dB re 1 µm]".into(),
+            series: vec![Series::line("dte", f, to_db(&um, 1.0))],
+            markers: vec![],
+        },
+        &markers,
+    )?;
+    figs.push(Figure::new("spectrum_db.png", "spectrum (dB)"));
     figs.push(Figure::new("spectrum.png", "spectrum"));
     Ok(figs)
 }
