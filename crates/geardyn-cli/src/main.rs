@@ -14,6 +14,7 @@
 mod bench;
 mod cmd;
 mod common;
+mod html;
 mod output;
 mod plot;
 mod report;

@@ -183,10 +183,40 @@ fn staged_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Moves every staged set into its output folder (see the module docs).
+/// Adds `report.html` to a staged set that has none ([`crate::html::folder_report`]).
+fn write_folder_report(s: &Stage) -> Result<()> {
+    let target = s.staging.join("report.html");
+    if target.exists() {
+        return Ok(());
+    }
+    let title = format!(
+        "geardyn: {}",
+        s.root
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default()
+    );
+    let Some(html) = crate::html::folder_report(&s.staging, &title)? else {
+        return Ok(());
+    };
+    let (mut f, tmp) = create_temporary(&target)?;
+    use std::io::Write;
+    let written = f
+        .write_all(html.as_bytes())
+        .with_context(|| format!("cannot write {}", s.root.join("report.html").display()));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, &target).with_context(|| format!("cannot write {}", target.display()))
+}
+
+/// Moves every staged set into its output folder (see the module docs),
+/// each with its `report.html`.
 pub fn commit_all() -> Result<()> {
     let stages: Vec<Stage> = std::mem::take(&mut *lock());
     for s in stages {
+        write_folder_report(&s)?;
         let mut files = Vec::new();
         staged_files(&s.staging, &mut files)
             .with_context(|| format!("cannot read {}", s.staging.display()))?;
