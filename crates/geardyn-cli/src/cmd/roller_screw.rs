@@ -3,7 +3,7 @@
 use crate::common::{info, lib_error, load_params, out_dir, CommonArgs};
 use crate::output::{emit_json, write_result};
 use crate::plot::{
-    line_plot, plot, plot_marked, plot_zoomed, to_db, Marker, MarkerKind, PlotSpec, Series,
+    line_plot, plot_marked, plot_zoomed, to_db, Marker, MarkerKind, PlotSpec, Series,
 };
 use crate::report::Figure;
 use anyhow::Result;

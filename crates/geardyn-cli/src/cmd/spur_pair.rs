@@ -2,7 +2,7 @@
 use crate::common::{info, lib_error, load_params, out_dir, Bar, CommonArgs};
 use crate::output::{emit_json, write_result};
 use crate::plot::{
-    line_plot, plot, plot_marked, plot_zoomed, scatter_plot, to_db, Marker, MarkerKind, PlotSpec,
+    line_plot, plot_marked, plot_zoomed, scatter_plot, to_db, Marker, MarkerKind, PlotSpec,
     Series,
 };
 use crate::report::Figure;
