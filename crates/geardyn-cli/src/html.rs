@@ -152,7 +152,10 @@ pub fn markdown(md: &str) -> String {
                 .split('|')
                 .map(|c| c.trim().to_string())
                 .collect();
-            if cells.iter().all(|c| c.chars().all(|ch| ch == '-' || ch == ':')) {
+            if cells
+                .iter()
+                .all(|c| c.chars().all(|ch| ch == '-' || ch == ':'))
+            {
                 continue;
             }
             rows.push(cells);
@@ -234,9 +237,10 @@ pub fn scalar_rows(v: &serde_json::Value) -> Vec<Vec<String>> {
                     walk(&key, x, rows);
                 }
             }
-            V::Array(a) if a.len() > MAX_ITEMS => {
-                rows.push(vec![key.into(), format!("[{} values: see the CSV files]", a.len())])
-            }
+            V::Array(a) if a.len() > MAX_ITEMS => rows.push(vec![
+                key.into(),
+                format!("[{} values: see the CSV files]", a.len()),
+            ]),
             V::Array(a) => {
                 for (i, x) in a.iter().enumerate() {
                     walk(&format!("{key}[{i}]"), x, rows);
@@ -357,8 +361,13 @@ mod tests {
 
     #[test]
     fn markdown_tables_lists_and_escapes() {
-        let h = markdown("Intro with `code` & <x>.\n\n| a | b |\n|---|---|\n| 1 | **2** |\n\n* one\n* two\n");
-        assert!(h.contains("<p>Intro with <code>code</code> &amp; &lt;x&gt;.</p>"), "{h}");
+        let h = markdown(
+            "Intro with `code` & <x>.\n\n| a | b |\n|---|---|\n| 1 | **2** |\n\n* one\n* two\n",
+        );
+        assert!(
+            h.contains("<p>Intro with <code>code</code> &amp; &lt;x&gt;.</p>"),
+            "{h}"
+        );
         assert!(h.contains("<th>a</th><th>b</th>"), "{h}");
         assert!(h.contains("<td>1</td><td><b>2</b></td>"), "{h}");
         assert!(h.contains("<li>one</li>\n<li>two</li>"), "{h}");
@@ -367,9 +376,10 @@ mod tests {
 
     #[test]
     fn scalar_rows_flatten_and_summarise() {
-        let v: serde_json::Value =
-            serde_json::from_str(r#"{"a":1.5,"b":{"c":"x"},"d":[1,2],"e":[0,0,0,0,0,0,0,0,0,0,0,0,0]}"#)
-                .unwrap();
+        let v: serde_json::Value = serde_json::from_str(
+            r#"{"a":1.5,"b":{"c":"x"},"d":[1,2],"e":[0,0,0,0,0,0,0,0,0,0,0,0,0]}"#,
+        )
+        .unwrap();
         let r = scalar_rows(&v);
         assert_eq!(r[0], vec!["a".to_string(), "1.5".into()]);
         assert_eq!(r[1], vec!["b.c".to_string(), "x".into()]);

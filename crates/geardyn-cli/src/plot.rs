@@ -190,7 +190,11 @@ impl Marker {
 /// floored at 120 dB below the largest value (zeros and the noise floor of a
 /// clean simulation would otherwise run to −∞).
 pub fn to_db(a: &[f64], reference: f64) -> Vec<f64> {
-    let peak = a.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let peak = a
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     let floor = (peak * 1e-6).max(f64::MIN_POSITIVE);
     a.iter()
         .map(|v| 20.0 * (v.abs().max(floor) / reference).log10())
@@ -285,7 +289,7 @@ where
 {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e}");
     root.fill(&WHITE).map_err(e)?;
-    let f = frame(data);
+    let mut f = frame(data);
     let mut legend: Vec<LegendEntry> = spec
         .series
         .iter()
@@ -315,12 +319,44 @@ where
         spec.series.len() > 1 || spec.series.iter().any(|s| !s.name.is_empty()) || legend.len() > 1;
     // The legend stands in its own strip right of the chart, outside the data.
     let legend_w = if show_legend {
-        let chars = legend.iter().map(|l| l.name.chars().count()).max().unwrap_or(0) as i32;
+        let chars = legend
+            .iter()
+            .map(|l| l.name.chars().count())
+            .max()
+            .unwrap_or(0) as i32;
         (chars * 8 + 50).clamp(110, 320) as u32
     } else {
         0
     };
-    let (width, _) = root.dim_in_pixel();
+    let (width, height) = root.dim_in_pixel();
+    // Head room for the marker labels above the data: the rows they need,
+    // from the x → pixel map of the data area (margins 15 px, y labels
+    // 80 px, caption ≈ 40 px, x labels 45 px).
+    let plot_w = (width - legend_w) as f64 - 110.0;
+    let plot_h = height as f64 - 115.0;
+    let mut xs: Vec<&Marker> = markers
+        .iter()
+        .filter(|m| m.x >= f.x0 && m.x <= f.x1)
+        .collect();
+    xs.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let approx: Vec<(i32, i32)> = xs
+        .iter()
+        .map(|m| {
+            let px = (95.0 + (m.x - f.x0) / (f.x1 - f.x0) * plot_w) as i32;
+            let w = CHAR_PX * m.label.chars().count() as i32;
+            (px + 3, px + 3 + w)
+        })
+        .collect();
+    let used = label_rows(&approx, 4)
+        .iter()
+        .flatten()
+        .map(|r| r + 1)
+        .max()
+        .unwrap_or(0);
+    if used > 0 && plot_h > 100.0 {
+        let room = (16 * used + 6) as f64;
+        f.y1 += (f.y1 - f.y0) * room / (plot_h - room);
+    }
     let (area, strip) = root.split_horizontally(width - legend_w);
     let mut chart = ChartBuilder::on(&area)
         .caption(&spec.title, ("sans-serif", 22))
@@ -349,14 +385,14 @@ where
             .draw_series(LineSeries::new(vec![(m.x, f.y0), (m.x, f.y1)], style))
             .map_err(e)?;
     }
-    // Labels: centred on their line, in rows of 16 px from the top of the
+    // Labels: just right of their line, in rows of 16 px from the top of the
     // data area, never overlapping (greedy row assignment in pixels).
     let spans: Vec<(i32, i32)> = shown
         .iter()
         .map(|m| {
             let (px, _) = chart.backend_coord(&(m.x, f.y1));
             let w = CHAR_PX * m.label.chars().count() as i32;
-            (px - w / 2, px - w / 2 + w)
+            (px + 3, px + 3 + w)
         })
         .collect();
     let rows = label_rows(&spans, 4);
@@ -621,4 +657,35 @@ pub fn scatter_plot(
         markers: vec![],
     };
     render(path, &spec, &[], &data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn label_rows_never_overlap() {
+        // Three labels of 20 px: the second overlaps the first, the third fits after the first.
+        let rows = label_rows(&[(0, 20), (10, 30), (30, 50)], 2);
+        assert_eq!(rows, vec![Some(0), Some(1), Some(0)]);
+        // All rows taken: the label is left out.
+        assert_eq!(label_rows(&[(0, 20), (1, 21), (2, 22)], 2)[2], None);
+    }
+
+    #[test]
+    fn decibels_and_floor() {
+        // 20 log10(10 / 1) = 20 dB; 20 log10(0.1) = −20 dB; zero → the floor 120 dB below the peak.
+        let db = to_db(&[10.0, 0.1, 0.0], 1.0);
+        assert!((db[0] - 20.0).abs() < 1e-12);
+        assert!((db[1] + 20.0).abs() < 1e-12);
+        assert!((db[2] - (20.0 - 120.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn last_window_starts_at_end_minus_width() {
+        let t: Vec<f64> = (0..=10).map(|i| i as f64).collect();
+        assert_eq!(last_window(&t, 3.0), 7);
+        assert_eq!(last_window(&t, 100.0), 0);
+        assert_eq!(last_window(&[], 1.0), 0);
+    }
 }

@@ -194,10 +194,18 @@ fn html_report(out: &Path, written: &[Written]) -> Result<String> {
                     } else {
                         format!("{} [{}]", c.quantity, c.reading)
                     };
-                    vec![q, c.seed.to_string(), c.ours.to_string(), c.difference.to_string()]
+                    vec![
+                        q,
+                        c.seed.to_string(),
+                        c.ours.to_string(),
+                        c.difference.to_string(),
+                    ]
                 })
                 .collect();
-            body.push_str(&table(&["quantity", "seed", "geardyn", "difference"], &rows));
+            body.push_str(&table(
+                &["quantity", "seed", "geardyn", "difference"],
+                &rows,
+            ));
         }
         for (caption, rel) in w.figures.iter().filter_map(|f| image_line(f)) {
             let png = std::fs::read(crate::stage::resolve(&out.join(rel)))
@@ -277,7 +285,10 @@ pub fn run(target: Target, out: &Path) -> Result<()> {
         md.push_str(&w.section.to_markdown(&w.figures));
     }
     crate::output::write_atomic(&out.join("report.md"), md.as_bytes())?;
-    crate::output::write_atomic(&out.join("report.html"), html_report(out, &written)?.as_bytes())?;
+    crate::output::write_atomic(
+        &out.join("report.html"),
+        html_report(out, &written)?.as_bytes(),
+    )?;
     let sections: Vec<&Section> = written.iter().map(|w| &w.section).collect();
     crate::output::write_json(&out.join("report.json"), &sections)?;
     info(format!("wrote {}", out.join("report.md").display()));

@@ -172,8 +172,17 @@ fn every_readme_command_runs_as_written() {
         "README commands this test neither runs nor skips (add them to SKIPPED with a reason, or fix the README): {unknown:?}"
     );
     // The README's first session writes these; their presence shows the lines did what they say.
-    for f in ["s.toml", "out/time.csv", "out/summary.json", "sweep/sweep.csv", "out/report.md"] {
-        assert!(dir.join(f).is_file(), "README walk-through did not write {f}");
+    for f in [
+        "s.toml",
+        "out/time.csv",
+        "out/summary.json",
+        "sweep/sweep.csv",
+        "out/report.md",
+    ] {
+        assert!(
+            dir.join(f).is_file(),
+            "README walk-through did not write {f}"
+        );
     }
     eprintln!("ran {ran} README commands in {}", dir.display());
     let _ = std::fs::remove_dir_all(&dir);

@@ -67,10 +67,9 @@ fn decoded_sizes(dom: &str) -> Vec<(u32, u32)> {
         .skip(1)
         .map(|tag| {
             let tag = &tag[..tag.find('>').unwrap()];
-            let v = tag
-                .split("data-decoded=\"")
-                .nth(1)
-                .unwrap_or_else(|| panic!("image without data-decoded: {}", &tag[..tag.len().min(120)]));
+            let v = tag.split("data-decoded=\"").nth(1).unwrap_or_else(|| {
+                panic!("image without data-decoded: {}", &tag[..tag.len().min(120)])
+            });
             let v = &v[..v.find('"').unwrap()];
             let (w, h) = v.split_once('x').unwrap();
             (w.parse().unwrap(), h.parse().unwrap())
@@ -114,7 +113,10 @@ fn reproduce_report_renders_its_tables_and_figures() {
     assert!(!rows.is_empty());
     for r in rows {
         let ours = r["ours"].as_str().unwrap();
-        let escaped = ours.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let escaped = ours
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
         assert!(dom.contains(&escaped), "row value {ours:?} not rendered");
     }
     let sizes = decoded_sizes(&dom);
@@ -122,7 +124,11 @@ fn reproduce_report_renders_its_tables_and_figures() {
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let listed = md.lines().filter(|l| l.starts_with("![")).count();
     assert!(listed > 0);
-    assert_eq!(sizes.len(), listed, "every figure of report.md inline in report.html");
+    assert_eq!(
+        sizes.len(),
+        listed,
+        "every figure of report.md inline in report.html"
+    );
     // plot.rs draws every single-panel figure 1000 px wide (W), 600 px per panel (H).
     for (w, h) in &sizes {
         assert_eq!(*w, 1000, "decoded width");
@@ -169,7 +175,13 @@ fn analysis_report_renders_summary_and_figures() {
     let sizes = decoded_sizes(&dom);
     let pngs = std::fs::read_dir(&out)
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "png"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
         .count();
     assert!(pngs >= 2);
     assert_eq!(sizes.len(), pngs);
