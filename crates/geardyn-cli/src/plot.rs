@@ -63,7 +63,9 @@ pub struct PlotSpec {
 /// Tick label: plain decimals in [1e-2, 1e5), scientific otherwise.
 fn tick(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    // Below 1e-14 a tick is the rounding residue of a zero crossing of the
+    // axis (2.78e-17 for 0): no quantity is plotted in such small units.
+    if a < 1e-14 {
         "0".into()
     } else if (1e-2..1e5).contains(&a) {
         let s = format!("{v:.3}");
