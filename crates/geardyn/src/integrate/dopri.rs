@@ -420,7 +420,7 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
             observer.progress(frac);
             last_progress = frac;
         }
-        if (report || attempts % super::fixed::CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+        if (report || attempts.is_multiple_of(super::fixed::CANCEL_POLL_STEPS)) && observer.cancelled() {
             status = Status::Cancelled { t };
             break;
         }

@@ -155,7 +155,7 @@ pub fn detect_period(
     settings: &PeriodSettings,
 ) -> Result<PeriodDetection> {
     settings.validate("period")?;
-    if dimension == 0 || samples.len() % dimension != 0 {
+    if dimension == 0 || !samples.len().is_multiple_of(dimension) {
         return Err(Error::Dimension {
             what: "Poincaré samples (a whole number of rows)".into(),
             expected: dimension.max(1) * (samples.len() / dimension.max(1)),
