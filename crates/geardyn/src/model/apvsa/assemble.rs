@@ -226,11 +226,11 @@ mod tests {
         p.mesh_stiffness_variation = uniform(rng, 0.0, 0.3);
         p.sun_backlash = uniform(rng, 0.0, 5e-6);
         p.ring_backlash = uniform(rng, 0.0, 5e-6);
-        p.switching_damping = rng.next_u64() % 2 == 0;
-        p.backlash_dead_zone = rng.next_u64() % 2 == 0;
+        p.switching_damping = rng.next_u64().is_multiple_of(2);
+        p.backlash_dead_zone = rng.next_u64().is_multiple_of(2);
         p.housing_stiffness = uniform(rng, 0.0, 50.0);
         p.spring_stiffness *= uniform(rng, 0.5, 2.0);
-        let slider = if rng.next_u64() % 2 == 0 {
+        let slider = if rng.next_u64().is_multiple_of(2) {
             SliderSchedule::Constant(uniform(rng, 0.02, 0.18))
         } else {
             SliderSchedule::Ramp {

@@ -157,7 +157,7 @@ mod tests {
     }
 
     fn coin(rng: &mut ChaCha8Rng) -> bool {
-        rng.next_u64() % 2 == 0
+        rng.next_u64().is_multiple_of(2)
     }
 
     /// A random valid train around the seed 001 reducer (scenarios/reducer.toml).

@@ -117,7 +117,7 @@ mod tests {
     fn random_params(rng: &mut ChaCha8Rng) -> SpurPairParams {
         let e = SpurPairParams::example();
         let scale = |rng: &mut ChaCha8Rng, x: f64| x * uniform(rng, 0.5, 2.0);
-        let shape = if rng.next_u64() % 2 == 0 {
+        let shape = if rng.next_u64().is_multiple_of(2) {
             StiffnessShape::Harmonic
         } else {
             StiffnessShape::Rectangular
@@ -135,7 +135,7 @@ mod tests {
             stiffness_shape: shape,
             contact_ratio: uniform(rng, 1.1, 1.9),
             damping_ratio: uniform(rng, 0.0, 0.2),
-            switching_damping: rng.next_u64() % 2 == 0,
+            switching_damping: rng.next_u64().is_multiple_of(2),
             half_backlash: uniform(rng, 0.0, 30e-6),
             transmission_error: uniform(rng, 0.0, 5e-6),
             transmission_error_phase: uniform(rng, -3.0, 3.0),
