@@ -1,6 +1,6 @@
 //! `geardyn spur-pair <time|sweep|spectrum|bifurcation>`: parse, call the library, write, draw.
 use crate::common::{info, lib_error, load_params, out_dir, Bar, CommonArgs};
-use crate::output::{emit_json, write_result};
+use crate::output::{emit_json, write_json, write_result, CsvStream};
 use crate::plot::{
     line_plot, plot_marked, plot_zoomed, scatter_plot, to_db, Marker, MarkerKind, PlotSpec, Series,
 };
@@ -52,12 +52,33 @@ pub fn run(cmd: Command) -> Result<()> {
         Command::Time { common } => {
             let (s, label) = load(&common)?;
             let dir = out_dir(&common)?;
-            let r = an::time(&s, &Bar::new()).map_err(lib_error(&label))?;
-            warn_time_alias(&r);
-            if let Some(dir) = dir {
-                write_time(&dir, &r)?;
-                info(format!("wrote {}", dir.display()));
-            }
+            // Streamed: the samples go to time.csv as they are computed (or
+            // nowhere without -o), so memory does not grow with the duration.
+            let r = match &dir {
+                Some(dir) => {
+                    let expected =
+                        (s.run.duration * s.run.sample_rate_hz).clamp(0.0, 1e9) as usize + 1;
+                    let mut csv =
+                        CsvStream::create(&dir.join("time.csv"), &an::output_names(), expected)?;
+                    let run = an::time_streamed(&s, &Bar::new(), &mut csv);
+                    let mut r = match run {
+                        Ok(r) => r,
+                        // A failed write cancels the run: report the write error.
+                        Err(e) => {
+                            return Err(csv.take_error().unwrap_or_else(|| lib_error(&label)(e)))
+                        }
+                    };
+                    r.series = csv.plot_table();
+                    csv.finish()?;
+                    write_json(&dir.join("summary.json"), &r)?;
+                    draw_time(dir, &r)?;
+                    info(format!("wrote {}", dir.display()));
+                    r
+                }
+                None => an::time_streamed(&s, &Bar::new(), &mut geardyn::integrate::Discard)
+                    .map_err(lib_error(&label))?,
+            };
+            warn_time_alias(&r, s.run.sample_rate_hz);
             if common.json {
                 emit_json(&r)?;
             }
@@ -283,16 +304,15 @@ pub fn poincare_plot(
     )
 }
 
-/// The aliasing warning of the time record (`run.sample_rate_hz` against f_m).
-fn warn_time_alias(r: &TimeResponse) {
-    if let Some(rate) = crate::common::sample_rate_hz(r.series.column("t").unwrap_or(&[])) {
-        crate::common::warn_aliasing(
-            "recorded DTE",
-            &[("the".into(), r.mesh_frequency_hz)],
-            rate,
-            "run.sample_rate_hz",
-        );
-    }
+/// The aliasing warning of the time record (`run.sample_rate_hz` = `rate`
+/// [Hz] against f_m).
+fn warn_time_alias(r: &TimeResponse, rate: f64) {
+    crate::common::warn_aliasing(
+        "recorded DTE",
+        &[("the".into(), r.mesh_frequency_hz)],
+        rate,
+        "run.sample_rate_hz",
+    );
 }
 
 fn warn_alias(r: &SpectrumResponse) {
