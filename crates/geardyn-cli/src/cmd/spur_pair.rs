@@ -324,12 +324,6 @@ fn warn_alias(r: &SpectrumResponse) {
     }
 }
 
-/// `time.csv`, `summary.json`, `dte.png`, `mesh_force.png`.
-pub fn write_time(dir: &Path, r: &TimeResponse) -> Result<Vec<Figure>> {
-    write_result(dir, r)?;
-    draw_time(dir, r)
-}
-
 fn draw_time(dir: &Path, r: &TimeResponse) -> Result<Vec<Figure>> {
     let col = |n: &str| r.series.column(n).unwrap_or(&[]).to_vec();
     let t_ms: Vec<f64> = col("t").iter().map(|t| t * 1e3).collect();
