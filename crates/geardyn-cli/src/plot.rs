@@ -1,4 +1,6 @@
-//! PNG line plots (plotters, bitmap back-end, embedded DejaVu Sans font).
+//! Line plots as PNG and SVG (plotters' bitmap and SVG back-ends, embedded
+//! DejaVu Sans font), legends outside the data area, marker labels that never
+//! overprint.
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use std::path::Path;
@@ -15,6 +17,8 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Draw markers instead of a line.
     pub points: bool,
+    /// Marker radius [px] of a marker series.
+    pub radius: u32,
 }
 
 impl Series {
@@ -25,6 +29,7 @@ impl Series {
             x,
             y,
             points: false,
+            radius: 3,
         }
     }
     /// A marker series.
@@ -35,6 +40,7 @@ impl Series {
             x,
             y,
             points: true,
+            radius: 3,
         }
     }
 }
@@ -57,7 +63,9 @@ pub struct PlotSpec {
 /// Tick label: plain decimals in [1e-2, 1e5), scientific otherwise.
 fn tick(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    // Below 1e-14 a tick is the rounding residue of a zero crossing of the
+    // axis (2.78e-17 for 0): no quantity is plotted in such small units.
+    if a < 1e-14 {
         "0".into()
     } else if (1e-2..1e5).contains(&a) {
         let s = format!("{v:.3}");
@@ -126,21 +134,110 @@ fn decimate(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// Draws `spec` to the PNG file `path` (1000 × 600), atomically.
-pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
-    register_font();
-    let data: Vec<Vec<(f64, f64)>> = spec
-        .series
+/// What a vertical marker line stands for; each kind has its colour and a
+/// legend entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerKind {
+    /// A mesh order `k f_m` (grey).
+    Order,
+    /// A natural frequency (red).
+    Natural,
+    /// A sideband `k f_m ± j f_s` (green).
+    Sideband,
+    /// Any other marker (grey, no legend entry): [`PlotSpec::markers`].
+    Other,
+}
+
+impl MarkerKind {
+    fn colour(self) -> RGBColor {
+        match self {
+            MarkerKind::Order | MarkerKind::Other => RGBColor(110, 110, 110),
+            MarkerKind::Natural => RGBColor(200, 30, 30),
+            MarkerKind::Sideband => RGBColor(40, 150, 60),
+        }
+    }
+    fn legend(self) -> Option<&'static str> {
+        match self {
+            MarkerKind::Order => Some("mesh orders"),
+            MarkerKind::Natural => Some("natural frequencies"),
+            MarkerKind::Sideband => Some("sidebands"),
+            MarkerKind::Other => None,
+        }
+    }
+}
+
+/// A vertical marker line at abscissa `x` with a label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Abscissa (in the plot's x unit).
+    pub x: f64,
+    /// Label drawn at the top of the line (stacked in rows so that no two overlap).
+    pub label: String,
+    /// What it marks.
+    pub kind: MarkerKind,
+}
+
+impl Marker {
+    /// A marker of `kind` at `x`.
+    pub fn new(kind: MarkerKind, x: f64, label: impl Into<String>) -> Self {
+        Marker {
+            x,
+            label: label.into(),
+            kind,
+        }
+    }
+}
+
+/// Amplitudes in decibels re `reference`: `20 log10(a / reference)` [dB],
+/// floored at 120 dB below the largest value (zeros and the noise floor of a
+/// clean simulation would otherwise run to −∞).
+pub fn to_db(a: &[f64], reference: f64) -> Vec<f64> {
+    let peak = a
         .iter()
-        .map(|s| decimate(&s.x, &s.y, 1500))
-        .collect();
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let floor = (peak * 1e-6).max(f64::MIN_POSITIVE);
+    a.iter()
+        .map(|v| 20.0 * (v.abs().max(floor) / reference).log10())
+        .collect()
+}
+
+/// Index of the first sample of the window `[x_end - width, x_end]` of an
+/// increasing abscissa `x` (a zoom on the last cycles of a run).
+pub fn last_window(x: &[f64], width: f64) -> usize {
+    match x.last() {
+        Some(end) => x.partition_point(|v| *v < end - width),
+        None => 0,
+    }
+}
+
+const W: u32 = 1000;
+const H: u32 = 600;
+/// Approximate advance of one character of the 13-px label font [px].
+const CHAR_PX: i32 = 7;
+
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+struct LegendEntry {
+    name: String,
+    colour: RGBColor,
+    points: bool,
+}
+
+fn frame(data: &[Vec<(f64, f64)>]) -> Frame {
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
         f64::INFINITY,
         f64::NEG_INFINITY,
     );
-    for d in &data {
+    for d in data {
         for (x, y) in d {
             x0 = x0.min(*x);
             x1 = x1.max(*x);
@@ -160,87 +257,348 @@ pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
         y1 += pad;
     }
     let pad = 0.05 * (y1 - y0);
-    let (y0, y1) = (y0 - pad, y1 + pad);
+    Frame {
+        x0,
+        x1,
+        y0: y0 - pad,
+        y1: y1 + pad,
+    }
+}
+
+/// Greedy rows for labels spanning `[start, end)` pixels (sorted by start):
+/// each goes to the lowest row whose last label ends before it starts;
+/// `None` when all `rows` are taken there (the label is left out, the line stays).
+fn label_rows(spans: &[(i32, i32)], rows: usize) -> Vec<Option<usize>> {
+    let mut ends = vec![i32::MIN; rows];
+    spans
+        .iter()
+        .map(|(s, e)| {
+            let r = ends.iter().position(|end| *end + 4 <= *s)?;
+            ends[r] = *e;
+            Some(r)
+        })
+        .collect()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    spec: &PlotSpec,
+    markers: &[Marker],
+    data: &[Vec<(f64, f64)>],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e}");
+    root.fill(&WHITE).map_err(e)?;
+    let mut f = frame(data);
+    let mut legend: Vec<LegendEntry> = spec
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name.clone(),
+            colour: COLOURS[i % COLOURS.len()],
+            points: s.points,
+        })
+        .collect();
+    for kind in [MarkerKind::Order, MarkerKind::Natural, MarkerKind::Sideband] {
+        if let (true, Some(name)) = (
+            markers
+                .iter()
+                .any(|m| m.kind == kind && m.x >= f.x0 && m.x <= f.x1),
+            kind.legend(),
+        ) {
+            legend.push(LegendEntry {
+                name: name.into(),
+                colour: kind.colour(),
+                points: false,
+            });
+        }
+    }
+    let show_legend =
+        spec.series.len() > 1 || spec.series.iter().any(|s| !s.name.is_empty()) || legend.len() > 1;
+    // The legend stands in its own strip right of the chart, outside the data.
+    let legend_w = if show_legend {
+        let chars = legend
+            .iter()
+            .map(|l| l.name.chars().count())
+            .max()
+            .unwrap_or(0) as i32;
+        (chars * 8 + 50).clamp(110, 320) as u32
+    } else {
+        0
+    };
+    let (width, height) = root.dim_in_pixel();
+    // Head room for the marker labels above the data: the rows they need,
+    // from the x → pixel map of the data area (margins 15 px, y labels
+    // 80 px, caption ≈ 40 px, x labels 45 px).
+    let plot_w = (width - legend_w) as f64 - 110.0;
+    let plot_h = height as f64 - 115.0;
+    let mut xs: Vec<&Marker> = markers
+        .iter()
+        .filter(|m| m.x >= f.x0 && m.x <= f.x1)
+        .collect();
+    xs.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let approx: Vec<(i32, i32)> = xs
+        .iter()
+        .map(|m| {
+            let px = (95.0 + (m.x - f.x0) / (f.x1 - f.x0) * plot_w) as i32;
+            let w = CHAR_PX * m.label.chars().count() as i32;
+            (px + 3, px + 3 + w)
+        })
+        .collect();
+    let used = label_rows(&approx, 4)
+        .iter()
+        .flatten()
+        .map(|r| r + 1)
+        .max()
+        .unwrap_or(0);
+    if used > 0 && plot_h > 100.0 {
+        let room = (16 * used + 6) as f64;
+        f.y1 += (f.y1 - f.y0) * room / (plot_h - room);
+    }
+    let (area, strip) = root.split_horizontally(width - legend_w);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(&spec.title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(f.x0..f.x1, f.y0..f.y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(&spec.x_label)
+        .y_desc(&spec.y_label)
+        .label_style(("sans-serif", 15))
+        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(*v))
+        .draw()
+        .map_err(e)?;
+    let mut shown: Vec<&Marker> = markers
+        .iter()
+        .filter(|m| m.x >= f.x0 && m.x <= f.x1)
+        .collect();
+    shown.sort_by(|a, b| a.x.total_cmp(&b.x));
+    for m in &shown {
+        let style = ShapeStyle::from(&m.kind.colour()).stroke_width(1);
+        chart
+            .draw_series(LineSeries::new(vec![(m.x, f.y0), (m.x, f.y1)], style))
+            .map_err(e)?;
+    }
+    // Labels: just right of their line, in rows of 16 px from the top of the
+    // data area, never overlapping (greedy row assignment in pixels).
+    let spans: Vec<(i32, i32)> = shown
+        .iter()
+        .map(|m| {
+            let (px, _) = chart.backend_coord(&(m.x, f.y1));
+            let w = CHAR_PX * m.label.chars().count() as i32;
+            (px + 3, px + 3 + w)
+        })
+        .collect();
+    let rows = label_rows(&spans, 4);
+    // Labels are drawn on `root`, whose coordinates start at its base pixel.
+    let (bx, by) = root.get_base_pixel();
+    let (_, top) = chart.backend_coord(&(f.x0, f.y1));
+    for ((m, (s, _)), row) in shown.iter().zip(&spans).zip(rows) {
+        if let Some(r) = row {
+            root.draw(&Text::new(
+                m.label.clone(),
+                (*s - bx, top - by + 3 + 16 * r as i32),
+                ("sans-serif", 13).into_font().color(&m.kind.colour()),
+            ))
+            .map_err(e)?;
+        }
+    }
+    for (i, (s, d)) in spec.series.iter().zip(data).enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        if s.points {
+            chart
+                .draw_series(
+                    d.iter()
+                        .map(|p| Circle::new(*p, s.radius.max(1), colour.filled())),
+                )
+                .map_err(e)?;
+        } else {
+            // Thick polylines are drawn with mitred joins, which overshoot
+            // far past the sharp vertices of a dense spectrum (spikes
+            // below zero); dense curves get a 1-pixel line.
+            let width = if d.len() > 400 { 1 } else { 2 };
+            chart
+                .draw_series(LineSeries::new(
+                    d.iter().copied(),
+                    colour.stroke_width(width),
+                ))
+                .map_err(e)?;
+        }
+    }
+    if show_legend {
+        for (k, l) in legend.iter().enumerate() {
+            let y = 60 + 22 * k as i32;
+            if l.points {
+                strip
+                    .draw(&Circle::new((15, y), 3, l.colour.filled()))
+                    .map_err(e)?;
+            } else {
+                strip
+                    .draw(&PathElement::new(
+                        vec![(5, y), (25, y)],
+                        l.colour.stroke_width(2),
+                    ))
+                    .map_err(e)?;
+            }
+            strip
+                .draw(&Text::new(
+                    l.name.clone(),
+                    (32, y - 7),
+                    ("sans-serif", 14).into_font(),
+                ))
+                .map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws `spec` to the PNG file `path` (1000 × 600) and the same figure as
+/// SVG beside it (`path` with extension `.svg`), atomically.
+pub fn plot(path: &Path, spec: &PlotSpec) -> Result<()> {
+    plot_marked(path, spec, &[])
+}
+
+/// [`plot`] with typed markers `markers` (drawn besides `spec.markers`'s
+/// untyped ones): mesh orders, natural frequencies and sidebands in their
+/// colours with a legend entry each.
+pub fn plot_marked(path: &Path, spec: &PlotSpec, markers: &[Marker]) -> Result<()> {
+    register_font();
+    let data: Vec<Vec<(f64, f64)>> = spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let mut all: Vec<Marker> = markers.to_vec();
+    for (x, l) in &spec.markers {
+        let m = Marker::new(MarkerKind::Other, *x, l.clone());
+        if !all.contains(&m) {
+            all.push(m);
+        }
+    }
+    render(path, spec, &all, &data)
+}
+
+/// One panel of a figure: its spec, typed markers and prepared data.
+struct Panel<'a> {
+    spec: &'a PlotSpec,
+    markers: &'a [Marker],
+    data: Vec<Vec<(f64, f64)>>,
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    panels: &[Panel],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, p) in areas.into_iter().zip(panels) {
+        draw(area, p.spec, p.markers, &p.data)?;
+    }
+    root.present().map_err(|e| anyhow!("{e}"))
+}
+
+/// Draws `panels` stacked top to bottom, each 1000 × 600, to the PNG `path`
+/// and the SVG beside it (`path` with extension `.svg`), both through the
+/// output folder's staging.
+fn render(path: &Path, spec: &PlotSpec, all: &[Marker], data: &[Vec<(f64, f64)>]) -> Result<()> {
+    render_panels(
+        path,
+        &[Panel {
+            spec,
+            markers: all,
+            data: data.to_vec(),
+        }],
+    )
+}
+
+fn render_panels(path: &Path, panels: &[Panel]) -> Result<()> {
+    let size = (W, H * panels.len() as u32);
+    let fail = |e: anyhow::Error| anyhow!("plot {}: {e}", path.display());
     // The bitmap encoder picks the format from the extension: keep `.png`.
     let target = crate::stage::resolve(path);
     let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&spec.title, ("sans-serif", 24))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        chart
-            .configure_mesh()
-            .x_desc(&spec.x_label)
-            .y_desc(&spec.y_label)
-            .label_style(("sans-serif", 15))
-            .y_label_formatter(&|v| tick(*v))
-            .x_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        for (x, label) in &spec.markers {
-            if *x >= x0 && *x <= x1 {
-                let style = ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(1);
-                chart
-                    .draw_series(LineSeries::new(vec![(*x, y0), (*x, y1)], style))
-                    .map_err(|e| anyhow!("{e}"))?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        label.clone(),
-                        (*x, y1 - pad),
-                        ("sans-serif", 14),
-                    )))
-                    .map_err(|e| anyhow!("{e}"))?;
-            }
-        }
-        for (i, (s, d)) in spec.series.iter().zip(&data).enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            if s.points {
-                chart
-                    .draw_series(d.iter().map(|p| Circle::new(*p, 3, colour.filled())))
-                    .map_err(|e| anyhow!("{e}"))?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-            } else {
-                // Thick polylines are drawn with mitred joins, which overshoot
-                // far past the sharp vertices of a dense spectrum (spikes
-                // below zero); dense curves get a 1-pixel line.
-                let width = if d.len() > 400 { 1 } else { 2 };
-                chart
-                    .draw_series(LineSeries::new(
-                        d.iter().copied(),
-                        colour.stroke_width(width),
-                    ))
-                    .map_err(|e| anyhow!("{e}"))?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
-            }
-        }
-        if spec.series.len() > 1 || spec.series.iter().any(|s| !s.name.is_empty()) {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
-        }
-        root.present()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
+    let drawn = draw_panels(BitMapBackend::new(&tmp, size).into_drawing_area(), panels);
+    if let Err(err) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(fail(err));
     }
     std::fs::rename(&tmp, &target).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         anyhow!("plot {}: {e}", path.display())
     })?;
+    let mut svg = String::new();
+    draw_panels(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        panels,
+    )
+    .map_err(fail)?;
+    crate::output::write_atomic(&path.with_extension("svg"), svg.as_bytes())?;
     Ok(())
+}
+
+/// A time series figure of two panels: the whole run on top and, below it,
+/// the window of the last `window` [x units] of the same series (the last
+/// few mesh cycles, which the whole run draws as a solid band).
+pub fn plot_zoomed(path: &Path, spec: &PlotSpec, window: f64, zoom_title: &str) -> Result<()> {
+    register_font();
+    let whole: Vec<Vec<(f64, f64)>> = spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let zoom_spec = PlotSpec {
+        title: zoom_title.into(),
+        series: spec
+            .series
+            .iter()
+            .map(|s| {
+                let k = last_window(&s.x, window);
+                Series {
+                    x: s.x[k..].to_vec(),
+                    y: s.y[k.min(s.y.len())..].to_vec(),
+                    ..s.clone()
+                }
+            })
+            .collect(),
+        ..spec.clone()
+    };
+    let zoom: Vec<Vec<(f64, f64)>> = zoom_spec
+        .series
+        .iter()
+        .map(|s| decimate(&s.x, &s.y, 1500))
+        .collect();
+    let untyped = |sp: &PlotSpec| -> Vec<Marker> {
+        sp.markers
+            .iter()
+            .map(|(x, l)| Marker::new(MarkerKind::Other, *x, l.clone()))
+            .collect()
+    };
+    let (m0, m1) = (untyped(spec), untyped(&zoom_spec));
+    render_panels(
+        path,
+        &[
+            Panel {
+                spec,
+                markers: &m0,
+                data: whole,
+            },
+            Panel {
+                spec: &zoom_spec,
+                markers: &m1,
+                data: zoom,
+            },
+        ],
+    )
 }
 
 /// Shorthand: a plot of `series` with a title and axis labels.
@@ -265,7 +623,7 @@ pub fn line_plot(
 
 /// A scatter plot of every point of `series` (no decimation: a bifurcation
 /// diagram or a Poincaré map is the cloud itself), markers of `radius`
-/// pixels, to the PNG file `path` (1000 × 600), atomically.
+/// pixels, to the PNG file `path` (1000 × 600) and its SVG, atomically.
 pub fn scatter_plot(
     path: &Path,
     title: &str,
@@ -275,87 +633,61 @@ pub fn scatter_plot(
     radius: u32,
 ) -> Result<()> {
     register_font();
-    let finite = |s: &Series| {
-        s.x.iter()
-            .zip(&s.y)
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .map(|(x, y)| (*x, *y))
-            .collect::<Vec<(f64, f64)>>()
+    let series: Vec<Series> = series
+        .into_iter()
+        .map(|s| Series {
+            points: true,
+            radius: radius.max(1),
+            ..s
+        })
+        .collect();
+    let data: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(x, y)| (*x, *y))
+                .collect()
+        })
+        .collect();
+    let spec = PlotSpec {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        series,
+        markers: vec![],
     };
-    let data: Vec<Vec<(f64, f64)>> = series.iter().map(finite).collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for (x, y) in data.iter().flatten() {
-        x0 = x0.min(*x);
-        x1 = x1.max(*x);
-        y0 = y0.min(*y);
-        y1 = y1.max(*y);
+    render(path, &spec, &[], &data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn label_rows_never_overlap() {
+        // Three labels of 20 px: the second overlaps the first, the third fits after the first.
+        let rows = label_rows(&[(0, 20), (10, 30), (30, 50)], 2);
+        assert_eq!(rows, vec![Some(0), Some(1), Some(0)]);
+        // All rows taken: the label is left out.
+        assert_eq!(label_rows(&[(0, 20), (1, 21), (2, 22)], 2)[2], None);
     }
-    if !x0.is_finite() {
-        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+
+    #[test]
+    fn decibels_and_floor() {
+        // 20 log10(10 / 1) = 20 dB; 20 log10(0.1) = −20 dB; zero → the floor 120 dB below the peak.
+        let db = to_db(&[10.0, 0.1, 0.0], 1.0);
+        assert!((db[0] - 20.0).abs() < 1e-12);
+        assert!((db[1] + 20.0).abs() < 1e-12);
+        assert!((db[2] - (20.0 - 120.0)).abs() < 1e-9);
     }
-    if x1 <= x0 {
-        let pad = x0.abs().max(1e-12);
-        x0 -= pad;
-        x1 += pad;
+
+    #[test]
+    fn last_window_starts_at_end_minus_width() {
+        let t: Vec<f64> = (0..=10).map(|i| i as f64).collect();
+        assert_eq!(last_window(&t, 3.0), 7);
+        assert_eq!(last_window(&t, 100.0), 0);
+        assert_eq!(last_window(&[], 1.0), 0);
     }
-    if y1 <= y0 {
-        let pad = y0.abs().max(1e-12);
-        y0 -= pad;
-        y1 += pad;
-    }
-    let (px, py) = (0.02 * (x1 - x0), 0.05 * (y1 - y0));
-    let (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
-    let target = crate::stage::resolve(path);
-    let tmp = crate::stage::temporary_path(&target, "tmp.png")?;
-    {
-        let root = BitMapBackend::new(&tmp, (1000, 600)).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 24))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .label_style(("sans-serif", 15))
-            .y_label_formatter(&|v| tick(*v))
-            .x_label_formatter(&|v| tick(*v))
-            .draw()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-        for (i, (s, d)) in series.iter().zip(&data).enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            let r = radius.max(1);
-            chart
-                .draw_series(d.iter().map(|p| Circle::new(*p, r, colour.filled())))
-                .map_err(|e| anyhow!("{e}"))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-        }
-        if series.len() > 1 || series.iter().any(|s| !s.name.is_empty()) {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 15))
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
-        }
-        root.present()
-            .map_err(|e| anyhow!("plot {}: {e}", path.display()))?;
-    }
-    std::fs::rename(&tmp, &target).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow!("plot {}: {e}", path.display())
-    })?;
-    Ok(())
 }
