@@ -12,6 +12,7 @@ mod convert;
 mod errors;
 mod monitor;
 mod scenario;
+mod study;
 
 use crate::convert::json_to_py;
 use crate::errors::{to_py, InputError, InternalError, RunError};
@@ -305,6 +306,8 @@ fn _geardyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RunError", py.get_type::<RunError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     m.add_class::<PyScenario>()?;
+    m.add_class::<study::PyStudy>()?;
+    m.add_function(wrap_pyfunction!(study::merge_shards, m)?)?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
     m.add_function(wrap_pyfunction!(mechanism_examples, m)?)?;
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;

@@ -24,6 +24,8 @@ Units are SI unless a name says otherwise (``_um``, ``_mm``, ``_deg``,
   ``reproduce(target)``.
 * ``InputError`` (a ``ValueError``) for bad input, ``RunError`` (a
   ``RuntimeError``) for a run that failed, ``InternalError`` for a bug.
+* ``geardyn.study``: parameter studies (study files), locally on threads or
+  as shards on Ray, tables read with pyarrow.
 * ``geardyn.plot`` (matplotlib, imported when used): the standard figures.
 
 Runs release the GIL (threads run in parallel) and stop on Ctrl-C with
@@ -40,7 +42,7 @@ from ._result import Comparison, Result, Section
 
 _geardyn._register_result_class(Result)
 
-from . import apvsa, mechanism, planetary, roller_screw, spur_pair
+from . import apvsa, mechanism, planetary, roller_screw, spur_pair, study
 
 __version__: str = _geardyn.__version__
 
@@ -64,6 +66,7 @@ __all__ = [
     "planetary",
     "roller_screw",
     "mechanism",
+    "study",
 ]
 
 

@@ -7,6 +7,7 @@ from . import mechanism as mechanism
 from . import planetary as planetary
 from . import roller_screw as roller_screw
 from . import spur_pair as spur_pair
+from . import study as study
 from ._geardyn import InputError as InputError
 from ._geardyn import InternalError as InternalError
 from ._geardyn import RunError as RunError
