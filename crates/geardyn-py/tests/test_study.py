@@ -104,7 +104,7 @@ def test_bad_study_input_is_an_input_error_naming_the_field(study, tmp_path):
         gs.loads(STUDY.replace('values = [2e-6, 1e-4]', "linear = [2e-6, 1e-4], points = 1"), "bad.toml")
     with pytest.raises(geardyn.InputError, match="--shard"):
         study.run(str(tmp_path / "x"), "3/3")
-    with pytest.raises(geardyn.InputError, match="missing"):
+    with pytest.raises(geardyn.InputError, match="no readable study.json"):
         gs.merge([tmp_path / "nothing-here"], tmp_path / "m")
     with pytest.raises(ValueError, match="backend"):
         gs.run(study, backend="dask", out=tmp_path / "y")
