@@ -88,17 +88,29 @@ impl PyStudy {
     ) -> PyResult<Self> {
         let table = dict_to_table(document, "")?;
         let text = toml::to_string(&table).map_err(|e| {
-            crate::errors::InputError::new_err(format!("study dict: not representable as TOML: {e}"))
+            crate::errors::InputError::new_err(format!(
+                "study dict: not representable as TOML: {e}"
+            ))
         })?;
-        Self::build(text, label.unwrap_or_else(|| "dict".into()), base_dir.as_deref(), None)
-            .map_err(|e| to_py(py, e))
+        Self::build(
+            text,
+            label.unwrap_or_else(|| "dict".into()),
+            base_dir.as_deref(),
+            None,
+        )
+        .map_err(|e| to_py(py, e))
     }
 
     /// The study file's TOML `text` (called `label` in messages); a
     /// `study.scenario` file is read relative to `base_dir`.
     #[staticmethod]
     #[pyo3(signature = (text, label = "string", base_dir = None))]
-    fn loads(py: Python<'_>, text: String, label: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
+    fn loads(
+        py: Python<'_>,
+        text: String,
+        label: &str,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
         Self::build(text, label.into(), base_dir.as_deref(), None).map_err(|e| to_py(py, e))
     }
 
@@ -230,7 +242,9 @@ impl PyStudy {
     ) -> PyResult<Bound<'py, PyAny>> {
         let shard = shard_of(py, shard)?;
         let what = format!("study {}", self.plan.name());
-        let summary = run_monitored(py, &what, |m| study::run_shard(&self.plan, shard, threads, &out, m))?;
+        let summary = run_monitored(py, &what, |m| {
+            study::run_shard(&self.plan, shard, threads, &out, m)
+        })?;
         summary_to_py(py, &summary)
     }
 
