@@ -257,6 +257,12 @@ def housing(path, size, order, binary=False):
     gmsh.model.addPhysicalGroup(2, cyl_faces(xm - bl / 2, xm, p["seat_mid_r"]), name="seat_mid_1")
     gmsh.model.addPhysicalGroup(2, cyl_faces(xm, xm + bl / 2, p["seat_mid_r"]), name="seat_mid_2")
     gmsh.model.addPhysicalGroup(2, cyl_faces(xout - bl / 2, xout + bl / 2, p["seat_out_r"]), name="seat_out")
+    # Ring seats: the casing bore of each ring stage, between an end wall and the diaphragm
+    # (the rings are pressed into it: "the housing (gear ring) is fixed"); the ring mount of
+    # the coupled gear-housing model ties each ring to one of these (docs/models/housing.md).
+    w = p["wall"]
+    gmsh.model.addPhysicalGroup(2, cyl_faces(w, xm - w / 2, p["r_in"]), name="ring_seat_1")
+    gmsh.model.addPhysicalGroup(2, cyl_faces(xm + w / 2, L - w, p["r_in"]), name="ring_seat_2")
     base = surfaces_in_box(-1, -1, p["base_z"], 1, 1, p["base_z"])
     gmsh.model.addPhysicalGroup(2, base, name="feet")
     for name, x in (("sensor_4", p["sensor_x1"]), ("sensor_5", p["sensor_x2"])):
@@ -307,6 +313,9 @@ def test_data():
     cube(os.path.join(d, "cube_hex27.msh"), "hex", 2)
     # A coarse housing for the scenario example and the reduction tests.
     housing(os.path.join(d, "housing_coarse.msh"), 0.05, 1)
+    # The same geometry on quadratic tetrahedra for the seed 001 reproduction
+    # (scenarios/housing-tet10.toml; binary to keep the file small).
+    housing(os.path.join(d, "housing_tet10.msh"), 0.05, 2, binary=True)
 
 
 def main():

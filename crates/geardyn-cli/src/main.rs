@@ -53,6 +53,9 @@ enum Command {
     /// Any gear-driven mechanism from a file of bodies, elements, loads and outputs (docs/mechanisms.md).
     #[command(subcommand)]
     Mechanism(cmd::mechanism::Command),
+    /// Finite-element housings: modes, Craig–Bampton reduction, and the reducer coupled to its housing (seed 001, docs/models/housing.md).
+    #[command(subcommand)]
+    Housing(cmd::housing::Command),
     /// Time-varying mesh stiffness of an involute spur pair (external or internal) by the potential energy method.
     MeshStiffness(cmd::roller_screw::MeshStiffnessArgs),
     /// Amplitude spectrum, peaks and condition-monitoring features of a CSV column.
@@ -82,6 +85,8 @@ enum ExampleModel {
     MechanismGearbox,
     MechanismRackPinion,
     MechanismPlanetary,
+    Housing,
+    HousingCoupled,
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -95,6 +100,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 ExampleModel::MechanismGearbox => cmd::mechanism::EXAMPLES[0].1,
                 ExampleModel::MechanismRackPinion => cmd::mechanism::EXAMPLES[1].1,
                 ExampleModel::MechanismPlanetary => cmd::mechanism::EXAMPLES[2].1,
+                ExampleModel::Housing => cmd::housing::EXAMPLE_TOML,
+                ExampleModel::HousingCoupled => cmd::housing::COUPLED_EXAMPLE_TOML,
             };
             print!("{text}");
             Ok(())
@@ -105,6 +112,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::ModesCompare(a) => cmd::planetary::run_modes_compare(a),
         Command::RollerScrew(c) => cmd::roller_screw::run(c),
         Command::Mechanism(c) => cmd::mechanism::run(c),
+        Command::Housing(c) => cmd::housing::run(c),
         Command::MeshStiffness(a) => cmd::roller_screw::run_mesh_stiffness(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Reproduce { target, out } => report::run(target, &out),

@@ -1,6 +1,7 @@
 //! One module per command group: each parses its arguments, calls the
 //! library's analysis, serialises the typed result and draws its figures.
 pub mod apvsa;
+pub mod housing;
 pub mod mechanism;
 pub mod planetary;
 pub mod roller_screw;

@@ -12,6 +12,7 @@
 //! | [`GearMesh`] | external/internal, spur/helical mesh: stiffness law, backlash, switching damping, transmission and composite errors, axial force `F_t tan β`, tilting moments | seed 001 §5.1, Lin & Parker 1999 |
 //! | [`RackPinion`] | pinion rotation to rack translation, with backlash | — |
 //! | [`Bearing`] | linear isotropic/anisotropic support (room for nonlinear laws) | — |
+//! | [`FrameBearing`] | isotropic bearing between a carrier-frame body and a fixed-frame body (a housing seat) | Lin & Parker 1999 frames |
 //! | [`TorsionalShaft`] | torsional shaft or coupling, optional clearance | — |
 //! | [`LinearSpring`] | a spring–damper along any coordinate combination | — |
 //! | [`Lever`] | a lever with (time-varying) arms | seed 000 §2 |
@@ -35,6 +36,7 @@ mod backlash;
 mod bearing;
 mod damping_ratio;
 mod drive;
+mod frame_bearing;
 mod friction;
 mod friction_contact;
 mod gear_mesh;
@@ -57,6 +59,7 @@ pub use backlash::Backlash;
 pub use bearing::{Bearing, BearingLaw};
 pub use damping_ratio::{equivalent_mass_torsional, mesh_damping_from_ratio};
 pub use drive::{DriveFrame, SpeedDrive, TorqueDrive};
+pub use frame_bearing::FrameBearing;
 pub use friction::{CoulombFriction, Regularisation};
 pub use friction_contact::FrictionContact;
 pub use gear_mesh::{

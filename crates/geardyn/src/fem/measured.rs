@@ -251,6 +251,127 @@ pub fn compare(test: &MeasuredModes, fe_hz: &[f64], fe_shapes: &[f64]) -> Result
     })
 }
 
+/// Modes picked from a UFF file of FRFs only (dataset 58) when the caller gives no
+/// count: the six of seed 001's Table 1.
+pub const DEFAULT_PICKED_MODES: usize = 6;
+
+/// Which layout a mode file is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum ModeFileFormat {
+    /// Universal File Format, datasets 55 (shapes) or 58 (FRFs, peak-picked).
+    Uff,
+    /// CSV with a column `hz` (geardyn's `modes.csv`, `modes-compare`'s layout).
+    CsvHz,
+    /// CSV `mode,frequency_hz,<point>:<x|y|z>,…` (the measured-mode layout above).
+    CsvMeasured,
+}
+
+/// The format of a mode file, by extension (`.uff`, `.unv`: UFF; `.csv`: CSV)
+/// and else by content (a line holding only `-1`, the UFF dataset delimiter,
+/// before any comma: UFF). A CSV whose header starts `mode,frequency_hz` is the
+/// measured layout, any other the `hz` layout.
+pub fn mode_file_format(path: Option<&std::path::Path>, text: &str) -> ModeFileFormat {
+    let ext = path
+        .and_then(|p| p.extension())
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .unwrap_or("");
+    let csv_kind = || {
+        let h: Vec<&str> = first.split(',').map(|c| c.trim()).collect();
+        if h.len() >= 2 && h[0] == "mode" && h[1] == "frequency_hz" {
+            ModeFileFormat::CsvMeasured
+        } else {
+            ModeFileFormat::CsvHz
+        }
+    };
+    match ext.as_deref() {
+        Some("uff") | Some("unv") => ModeFileFormat::Uff,
+        Some("csv") => csv_kind(),
+        _ => {
+            for l in text.lines() {
+                let t = l.trim();
+                if t == "-1" {
+                    return ModeFileFormat::Uff;
+                }
+                if t.contains(',') {
+                    break;
+                }
+            }
+            csv_kind()
+        }
+    }
+}
+
+/// Measured modes as a [`crate::modal::ModeTable`] (frequencies and shapes over
+/// named coordinates `<point>:<x|y|z>`).
+pub fn to_mode_table(m: &MeasuredModes) -> crate::modal::ModeTable {
+    let c = m.coordinates();
+    let dir = ["x", "y", "z"];
+    crate::modal::ModeTable {
+        hz: m.frequencies_hz.clone(),
+        coordinates: m
+            .points
+            .iter()
+            .zip(&m.directions)
+            .map(|(p, &d)| format!("{p}:{}", dir[d.min(2)]))
+            .collect(),
+        shapes: (0..m.frequencies_hz.len())
+            .map(|j| m.shapes[j * c..(j + 1) * c].to_vec())
+            .collect(),
+    }
+}
+
+/// Parses a mode file of any supported format ([`mode_file_format`]) into a
+/// [`crate::modal::ModeTable`]: UFF 55 shapes, or UFF 58 FRFs peak-picked to `count`
+/// modes (default [`DEFAULT_PICKED_MODES`]), with coordinates `<node>:<x|y|z>` (UFF
+/// node numbers); the measured CSV layout with coordinates `<point>:<x|y|z>`; or a
+/// CSV with a column `hz` ([`crate::modal::parse_mode_csv`]). `label` names the input in errors.
+pub fn parse_mode_table(
+    text: &str,
+    label: &str,
+    path: Option<&std::path::Path>,
+    count: Option<usize>,
+) -> Result<crate::modal::ModeTable> {
+    let in_file = |e: Error| crate::scenario::in_file(e, label);
+    match mode_file_format(path, text) {
+        ModeFileFormat::CsvHz => crate::modal::parse_mode_csv(text, label),
+        ModeFileFormat::CsvMeasured => Ok(to_mode_table(&MeasuredModes::from_csv(text, label)?)),
+        ModeFileFormat::Uff => {
+            let u = super::uff::read(text, label)?;
+            let name = |n: i64| n.to_string();
+            let m = if !u.modes.is_empty() {
+                MeasuredModes::from_uff55(&u, &name).map_err(in_file)?
+            } else if !u.functions.is_empty() {
+                MeasuredModes::from_uff58(&u, count.unwrap_or(DEFAULT_PICKED_MODES), &name)
+                    .map_err(in_file)?
+            } else {
+                return Err(Error::Scenario {
+                    file: label.to_string(),
+                    message: "no UFF dataset 55 (mode shapes) or 58 (FRFs) in the file".into(),
+                });
+            };
+            Ok(to_mode_table(&m))
+        }
+    }
+}
+
+/// Reads a mode file (UFF 55/58 or CSV, by extension or content) into a
+/// [`crate::modal::ModeTable`] for `modes-compare` (see [`parse_mode_table`]).
+pub fn read_mode_table(
+    path: &std::path::Path,
+    count: Option<usize>,
+) -> Result<crate::modal::ModeTable> {
+    let label = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Scenario {
+        file: label.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    parse_mode_table(&text, &label, Some(path), count)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -302,5 +423,76 @@ mod tests {
             .pairs
             .iter()
             .all(|p| p.test_mode == p.fe_mode && (p.mac - 1.0).abs() < 1e-12));
+    }
+
+    #[test]
+    fn mode_files_read_by_extension_or_content_into_a_mode_table() {
+        use super::super::uff::{write55, write58, UffFunction, UffMode};
+        // UFF 55: two modes at nodes 4 and 5, read back with coordinates `<node>:<dir>`.
+        let modes: Vec<UffMode> = (0..2)
+            .map(|j| UffMode {
+                mode: j + 1,
+                frequency_hz: [1200.54, 1618.75][j as usize],
+                damping_ratio: 0.0,
+                nodes: vec![4, 5],
+                values: vec![[1.0, 0.5 * j as f64, 0.0], [0.0, 1.0, -0.25]],
+            })
+            .collect();
+        let text = write55(&modes, "test");
+        for path in [Some(std::path::Path::new("t.uff")), None] {
+            assert_eq!(mode_file_format(path, &text), ModeFileFormat::Uff);
+            let t = parse_mode_table(&text, "t.uff", path, None).unwrap();
+            assert_eq!(t.hz, vec![1200.54, 1618.75]);
+            assert_eq!(t.coordinates[..4], ["4:x", "4:y", "4:z", "5:x"]);
+            assert_eq!(t.shapes[1][1], 0.5);
+            assert_eq!(t.shapes[0][5], -0.25);
+        }
+        // UFF 58 only: receptances of two modes (modal superposition, closed form),
+        // H_i(ω) = Σ_r φ_r,i φ_r,ref / (ω_r² − ω² + 2 i ζ ω_r ω), peak-picked to 2 modes.
+        let (f_r, zeta) = ([100.0, 250.0], 0.01);
+        let phi = [[1.0, 0.6], [0.8, -1.0]];
+        let abscissa: Vec<f64> = (0..1001).map(|k| 50.0 + 0.25 * k as f64).collect();
+        let functions: Vec<UffFunction> = (0..2)
+            .map(|i| UffFunction {
+                function_type: 4,
+                name: format!("H{i}"),
+                response: (i as i64 + 1, 2),
+                reference: (1, 2),
+                abscissa: abscissa.clone(),
+                data: abscissa
+                    .iter()
+                    .map(|&f| {
+                        let w = std::f64::consts::TAU * f;
+                        let mut h = (0.0, 0.0);
+                        for r in 0..2 {
+                            let wr = std::f64::consts::TAU * f_r[r];
+                            let (a, b) = (wr * wr - w * w, 2.0 * zeta * wr * w);
+                            let g = phi[r][i] * phi[r][0] / (a * a + b * b);
+                            h.0 += g * a;
+                            h.1 -= g * b;
+                        }
+                        h
+                    })
+                    .collect(),
+            })
+            .collect();
+        let text = write58(&functions);
+        let path = std::path::Path::new("frf.unv");
+        let t = parse_mode_table(&text, "frf.unv", Some(path), Some(2)).unwrap();
+        assert_eq!(t.coordinates, ["1:y", "2:y"]);
+        for (a, b) in t.hz.iter().zip(f_r) {
+            assert!((a - b).abs() <= 0.25, "{a} vs {b} Hz");
+        }
+        // CSV, both layouts, by extension and by content.
+        let measured = "mode,frequency_hz,point_4:y\n1,1200.54,1.0\n";
+        let t = parse_mode_table(measured, "m.csv", None, None).unwrap();
+        assert_eq!((t.hz[0], t.coordinates[0].as_str()), (1200.54, "point_4:y"));
+        let hz = "order,hz,q1\n1,10,1\n";
+        let t = parse_mode_table(hz, "m.csv", Some(std::path::Path::new("m.csv")), None).unwrap();
+        assert_eq!((t.hz[0], t.coordinates[0].as_str()), (10.0, "q1"));
+        let e = parse_mode_table("    -1\n   151\n    -1\n", "x.uff", None, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.uff") && e.contains("55"), "{e}");
     }
 }

@@ -14,6 +14,7 @@
 //! | Craig–Bampton with distributing couplings | `craig_bampton.rs` | [`craig_bampton::craig_bampton`] |
 //! | measured modes (UFF 55/58, CSV), Tables 1–2 | `uff.rs`, `measured.rs` | [`measured::compare`] |
 //! | the housing scenario file → results | here | [`modes`], [`reduce`], [`compare_with_test`] |
+//! | the housing coupled to a planetary train: modes, transient, housing sensors | `couple.rs` | [`couple::couple`], [`couple::couple_modes`], [`couple::couple_time`] |
 //!
 //! ## Conventions
 //! * SI inside: m, kg, s, N, Pa; eigenvalues `λ = ω²` [rad²/s²], frequencies in Hz
@@ -26,6 +27,7 @@
 //! * Everything is deterministic: the Lanczos start block is seeded, the dense kernels
 //!   are sequential, and the sparse factorisation gives the same numbers for any thread
 //!   count (tested).
+pub mod couple;
 pub mod craig_bampton;
 pub mod gmsh;
 pub mod lanczos;
@@ -59,17 +61,7 @@ pub struct Housing {
 /// Validates the file, reads the mesh and assembles `K` and `M`.
 pub fn load(file: &HousingFile) -> Result<Housing> {
     file.validate()?;
-    let path = file.mesh_path();
-    if !path.is_file() {
-        return Err(Error::Scenario {
-            file: file.label.clone(),
-            message: format!(
-                "mesh = \"{}\": no such file ({}; the path is relative to the scenario file's folder)",
-                file.mesh,
-                path.display()
-            ),
-        });
-    }
+    let path = file.resolve_mesh()?;
     let mesh = Mesh::read(&path)?;
     // Every group the file names must be a physical group of the mesh (dotted path in the error).
     let groups = file
@@ -180,6 +172,8 @@ pub struct HousingModes {
     pub kinds: Vec<ModeKind>,
     /// Mode shapes at the sensors.
     pub sensors: Vec<SensorShape>,
+    /// Each sensor's UFF node number, when the housing file gives one.
+    pub sensor_uff_nodes: Vec<(String, Option<i64>)>,
     /// Lanczos work.
     pub lanczos: LanczosStats,
     /// Entries of the Cholesky factor of `K − σM`.
@@ -349,6 +343,11 @@ pub fn modes_of(h: &Housing, file: &HousingFile) -> Result<HousingModes> {
         rigid_body_modes,
         kinds,
         sensors,
+        sensor_uff_nodes: file
+            .sensor
+            .iter()
+            .map(|s| (s.name.clone(), s.uff_node))
+            .collect(),
         lanczos: found.stats,
         factor_entries,
         model: model.clone(),
@@ -577,4 +576,93 @@ pub fn export_matrices(model: &FeModel, stem: &Path) -> Result<()> {
         )
         .as_bytes(),
     )
+}
+
+/// Numeric code of a mode kind in `modes.csv`: 0 rigid body, 1 bending, 2 torsion,
+/// 3 axial compression, 4 breathing, 5 shell (any n ≥ 2), 6 local.
+pub fn kind_code(kind: &str) -> f64 {
+    match kind {
+        "rigid body" => 0.0,
+        "bending" => 1.0,
+        "torsion" => 2.0,
+        "axial compression" => 3.0,
+        "breathing" => 4.0,
+        k if k.starts_with("shell") => 5.0,
+        _ => 6.0,
+    }
+}
+
+impl crate::table::Tables for HousingModes {
+    /// `modes`: `order, hz, kind_code, residual`, then each sensor's shape as
+    /// `<point>:<x|y|z>` with `<point>` the sensor's `uff_node` when it has one (so
+    /// that `modes-compare` pairs the columns with a UFF test file's node numbers),
+    /// else its name.
+    fn tables(&self) -> Vec<(String, crate::table::Table)> {
+        let m = self.frequencies_hz.len();
+        let mut cols: Vec<(String, Vec<f64>)> = vec![
+            ("order".into(), (1..=m).map(|j| j as f64).collect()),
+            ("hz".into(), self.frequencies_hz.clone()),
+            (
+                "kind_code".into(),
+                self.kinds.iter().map(|k| kind_code(&k.kind)).collect(),
+            ),
+            ("residual".into(), self.residuals.clone()),
+        ];
+        for s in &self.sensors {
+            let point = self
+                .sensor_uff_nodes
+                .iter()
+                .find(|(n, _)| *n == s.name)
+                .and_then(|(_, u)| *u)
+                .map_or_else(|| s.name.clone(), |u| u.to_string());
+            for (d, axis) in ["x", "y", "z"].iter().enumerate() {
+                cols.push((
+                    format!("{point}:{axis}"),
+                    s.shapes.iter().map(|v| v[d]).collect(),
+                ));
+            }
+        }
+        vec![("modes".into(), crate::table::columns(cols))]
+    }
+}
+
+impl crate::table::Tables for HousingReduction {
+    /// `reduced`: the reduced body's own frequencies; `interface_modes`: the
+    /// fixed-interface frequencies kept.
+    fn tables(&self) -> Vec<(String, crate::table::Table)> {
+        let col = |v: &[f64]| {
+            crate::table::columns(vec![
+                ("order", (1..=v.len()).map(|j| j as f64).collect()),
+                ("hz", v.to_vec()),
+            ])
+        };
+        vec![
+            ("reduced".into(), col(&self.reduced_hz)),
+            ("interface_modes".into(), col(&self.body.interface_mode_hz)),
+        ]
+    }
+}
+
+/// Writes `M_r` and `K_r` of a reduced body as dense Matrix Market files
+/// `<stem>_Mr.mtx`, `<stem>_Kr.mtx` (`array real general`, column-major, for
+/// `scipy.io.mmread`), with the coordinate names in the header comment.
+pub fn export_reduced(body: &ReducedBody, stem: &Path) -> Result<()> {
+    use std::fmt::Write as _;
+    let base = stem.to_string_lossy();
+    for (suffix, matrix, what) in [
+        ("Mr", &body.mass, "reduced mass M_r [kg, kg·m, kg·m²]"),
+        ("Kr", &body.stiffness, "reduced stiffness K_r [N/m, N, N·m/rad]"),
+    ] {
+        let r = body.size;
+        let mut s = String::with_capacity(24 * r * r + 256);
+        let _ = writeln!(s, "%%MatrixMarket matrix array real general");
+        let _ = writeln!(s, "% geardyn Craig–Bampton housing: {what}");
+        let _ = writeln!(s, "% coordinates: {}", body.dof_names.join(" "));
+        let _ = writeln!(s, "{r} {r}");
+        for v in matrix {
+            let _ = writeln!(s, "{v:e}");
+        }
+        vtu::write_atomic(Path::new(&format!("{base}_{suffix}.mtx")), s.as_bytes())?;
+    }
+    Ok(())
 }

@@ -8,11 +8,13 @@
 use crate::reference::Comparison;
 
 mod apvsa;
+mod housing;
 mod reducer;
 mod roller_screw;
 mod spur_pair;
 
 pub use apvsa::{apvsa, ApvsaResults};
+pub use housing::{housing, HousingResults, HousingRows};
 pub use reducer::{reducer, ReducerResults};
 pub use roller_screw::{roller_screw, RollerScrewResults};
 pub use spur_pair::{spur_pair, SpurPairResults};

@@ -15,6 +15,49 @@ use std::path::{Path, PathBuf};
 /// The worked example (the coarse reducer housing of the test data).
 pub const HOUSING_TOML: &str = include_str!("../../../../scenarios/housing.toml");
 
+/// The repository root (compile time): the last place relative paths of
+/// scenario files are looked up, and where the built-in examples' paths start.
+pub fn repository_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Where a relative path `path` of a scenario file whose folder is `base_dir` may be,
+/// in the order tried: the file's folder, the working directory, the repository
+/// root ([`repository_root`]). An absolute path is the only candidate.
+pub fn path_candidates(base_dir: &Path, path: &str) -> Vec<PathBuf> {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        return vec![p.to_path_buf()];
+    }
+    let mut out = vec![base_dir.join(p)];
+    if let Ok(cwd) = std::env::current_dir() {
+        out.push(cwd.join(p));
+    }
+    out.push(repository_root().join(p));
+    out
+}
+
+/// The first existing file among [`path_candidates`], or an error for `field`
+/// (dotted path) of `file` listing every place tried.
+pub fn resolve_path(base_dir: &Path, path: &str, field: &str, file: &str) -> Result<PathBuf> {
+    let candidates = path_candidates(base_dir, path);
+    if let Some(found) = candidates.iter().find(|c| c.is_file()) {
+        return Ok(found.clone());
+    }
+    Err(Error::Scenario {
+        file: file.to_string(),
+        message: format!(
+            "{field} = \"{path}\": no such file (tried {}; a relative path is looked up beside \
+             the scenario file, then in the working directory, then in the repository)",
+            candidates
+                .iter()
+                .map(|c| c.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    })
+}
+
 /// `[[material]]`: an isotropic material on a physical volume.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,7 +133,8 @@ pub struct ReductionFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HousingFile {
-    /// Gmsh `.msh` 4.1 file, relative to the scenario file's folder.
+    /// Gmsh `.msh` 4.1 file; a relative path is looked up beside the scenario
+    /// file, then in the working directory, then in the repository ([`resolve_path`]).
     pub mesh: String,
     /// Metres per mesh length unit [m] (1 for metres, 0.001 for millimetres).
     #[serde(default = "one")]
@@ -163,16 +207,22 @@ impl HousingFile {
         Self::parse(&text, &label, &dir)
     }
 
-    /// The built-in example, with paths relative to `scenarios/`.
+    /// The built-in example, its paths relative to the repository root.
     pub fn example() -> Self {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-        Self::parse(HOUSING_TOML, "scenarios/housing.toml", &dir)
+        Self::parse(HOUSING_TOML, "scenarios/housing.toml", &repository_root())
             .expect("the built-in housing scenario parses")
     }
 
-    /// Path of the mesh file.
+    /// Path of the mesh file: the first existing one of [`path_candidates`]
+    /// (the first candidate when none exists).
     pub fn mesh_path(&self) -> PathBuf {
-        self.base_dir.join(&self.mesh)
+        let c = path_candidates(&self.base_dir, &self.mesh);
+        c.iter().find(|p| p.is_file()).unwrap_or(&c[0]).clone()
+    }
+
+    /// The mesh path, or an error naming `mesh`, the file and every place tried.
+    pub fn resolve_mesh(&self) -> Result<PathBuf> {
+        resolve_path(&self.base_dir, &self.mesh, "mesh", &self.label)
     }
 
     /// `σ` [rad²/s²] from `shift_hz`.

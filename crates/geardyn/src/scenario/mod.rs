@@ -41,6 +41,7 @@ pub use crate::check::Checker;
 
 pub mod apvsa;
 pub mod housing;
+pub mod housing_coupling;
 pub mod load;
 pub mod mechanism;
 pub mod planetary;

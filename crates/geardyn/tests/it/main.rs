@@ -5,6 +5,7 @@ mod apvsa;
 mod assembly;
 mod determinism;
 mod fem;
+mod housing;
 mod mesh_stiffness;
 mod nonlinear;
 mod planetary;

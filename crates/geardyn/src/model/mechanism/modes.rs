@@ -242,7 +242,10 @@ fn energy_split(m: &Mechanism, shape: &[f64]) -> Vec<NamedValue> {
         .max(f64::MIN_POSITIVE);
     let mut per = vec![0.0; a.bodies().len()];
     for (i, (p, mass)) in shape.iter().zip(masses).enumerate() {
-        per[a.owner(i).0.index()] += mass * p * p / total;
+        // Mechanism files hold rigid bodies only; a flexible body's coordinates are not split.
+        if let crate::system::assembly::CoordinateOwner::Body(b, _) = a.coordinate_owner(i) {
+            per[b.index()] += mass * p * p / total;
+        }
     }
     a.bodies()
         .iter()

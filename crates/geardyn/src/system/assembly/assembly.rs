@@ -1,5 +1,6 @@
 //! The builder and the assembled model.
 use super::body::{Axis, Body, Constraint};
+use super::flexible::{CoordinateOwner, FlexibleBody, FlexibleId, FlexibleRecord};
 use super::context::{
     Context, Coordinates, EvalMode, Forces, Jacobian, PhaseSource, PhaseValue, ReferenceState,
     TangentRule,
@@ -50,7 +51,8 @@ pub struct AssemblyBuilder {
     bodies: Vec<BodyRecord>,
     names: Vec<String>,
     masses: Vec<f64>,
-    owners: Vec<(BodyId, Axis)>,
+    owners: Vec<CoordinateOwner>,
+    flexible: Vec<FlexibleRecord>,
     constraints: Vec<Constraint>,
     constrained_names: Vec<String>,
     reference: Option<TimeLaw>,
@@ -71,7 +73,7 @@ impl AssemblyBuilder {
     /// Adds a body; its free coordinates follow those of the bodies added before.
     pub fn add_body(&mut self, body: Body) -> Result<BodyId> {
         body.validate()?;
-        if self.body_id(&body.name).is_some() {
+        if self.body_id(&body.name).is_some() || self.flexible_id(&body.name).is_some() {
             return Err(Error::mechanism(format!(
                 "body name {:?} is used twice",
                 body.name
@@ -84,7 +86,7 @@ impl AssemblyBuilder {
                 Constraint::Free => {
                     self.names.push(body.dof_name(axis));
                     self.masses.push(body.dof_mass(axis));
-                    self.owners.push((id, axis));
+                    self.owners.push(CoordinateOwner::Body(id, axis));
                     DofId::free(self.masses.len() - 1)
                 }
                 c => {
@@ -152,6 +154,73 @@ impl AssemblyBuilder {
     /// The bodies added so far.
     pub fn bodies(&self) -> &[BodyRecord] {
         &self.bodies
+    }
+
+    /// Adds a flexible body (a super-element with full `M_f`, `K_f`, `C_f`,
+    /// see [`FlexibleBody`]); its coordinates, all free, follow those added
+    /// before. Validates the body first.
+    pub fn add_flexible_body(&mut self, body: FlexibleBody) -> Result<FlexibleId> {
+        body.validate()?;
+        if self.body_id(&body.name).is_some() || self.flexible_id(&body.name).is_some() {
+            return Err(Error::mechanism(format!(
+                "body name {:?} is used twice",
+                body.name
+            )));
+        }
+        let id = FlexibleId(self.flexible.len() as u32);
+        let offset = self.masses.len();
+        for k in 0..body.size() {
+            self.names.push(body.coordinate_name(k));
+            self.masses.push(body.mass[(k, k)]);
+            self.owners.push(CoordinateOwner::Flexible(id, k));
+        }
+        self.flexible.push(FlexibleRecord { body, offset });
+        Ok(id)
+    }
+
+    /// The flexible body called `name`.
+    pub fn flexible_id(&self, name: &str) -> Option<FlexibleId> {
+        self.flexible
+            .iter()
+            .position(|f| f.body.name == name)
+            .map(|i| FlexibleId(i as u32))
+    }
+
+    /// The coordinate handles of a flexible body, in its coordinate order.
+    pub fn flexible_dofs(&self, id: FlexibleId) -> Result<Vec<DofId>> {
+        let r = self.flexible.get(id.index()).ok_or_else(|| {
+            Error::mechanism(format!("flexible body #{} does not exist", id.index()))
+        })?;
+        Ok((0..r.body.size())
+            .map(|k| DofId::free(r.offset + k))
+            .collect())
+    }
+
+    /// The handle of the coordinate called `coordinate` (`seat_in.ux`, `q3`) of a flexible body.
+    pub fn flexible_dof(&self, id: FlexibleId, coordinate: &str) -> Result<DofId> {
+        let r = self.flexible.get(id.index()).ok_or_else(|| {
+            Error::mechanism(format!("flexible body #{} does not exist", id.index()))
+        })?;
+        match r.body.coordinates.iter().position(|c| c == coordinate) {
+            Some(k) => Ok(DofId::free(r.offset + k)),
+            None => Err(Error::mechanism(format!(
+                "flexible body {} has no coordinate {coordinate:?} (it has {} coordinates: {}, …)",
+                r.body.name,
+                r.body.size(),
+                r.body
+                    .coordinates
+                    .iter()
+                    .take(8)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))),
+        }
+    }
+
+    /// The flexible bodies added so far.
+    pub fn flexible_bodies(&self) -> &[FlexibleRecord] {
+        &self.flexible
     }
 
     /// Sets the reference (nominal rigid) motion `θ_ref(t)` [rad] that the
@@ -238,6 +307,37 @@ impl AssemblyBuilder {
             .iter()
             .position(|n| n == name)
             .map(|i| ElementId(i as u32))
+    }
+
+    /// Removes the element called `name` (e.g. a support to ground that a
+    /// connection to a flexible body replaces) and returns it. The elements
+    /// after it move up one place; outputs of those elements follow them, and
+    /// an output of the removed element is an error (nothing is removed then).
+    pub fn remove_element(&mut self, name: &str) -> Result<Arc<dyn ForceElement>> {
+        let Some(k) = self.element_names.iter().position(|n| n == name) else {
+            return Err(Error::mechanism(format!(
+                "no element called {name:?} to remove (elements: {})",
+                self.element_names.join(", ")
+            )));
+        };
+        for (spec, out) in self.outputs.iter().zip(&self.output_names) {
+            if let OutputSpec::Element { element, .. } = spec {
+                if element.index() == k {
+                    return Err(Error::mechanism(format!(
+                        "element {name:?} cannot be removed: output {out:?} reads it"
+                    )));
+                }
+            }
+        }
+        for spec in &mut self.outputs {
+            if let OutputSpec::Element { element, .. } = spec {
+                if element.index() > k {
+                    *element = ElementId(element.0 - 1);
+                }
+            }
+        }
+        self.element_names.remove(k);
+        Ok(self.elements.remove(k))
     }
 
     /// The output spec of element `element`'s channel `channel` (looked up by name once).
@@ -331,6 +431,16 @@ impl AssemblyBuilder {
                 dynamic.push(i as u32);
             }
         }
+        // Flexible bodies: K_f and C_f as one linear block each.
+        for f in &self.flexible {
+            let r = f.body.size();
+            for j in 0..r {
+                for i in 0..r {
+                    stamp.k.add(f.offset + i, f.offset + j, f.body.stiffness[(i, j)]);
+                    stamp.c.add(f.offset + i, f.offset + j, f.body.damping[(i, j)]);
+                }
+            }
+        }
         let mut linear = Vec::new();
         for i in 0..n {
             for j in 0..n {
@@ -393,6 +503,8 @@ impl AssemblyBuilder {
             names: self.names,
             masses: self.masses,
             owners: self.owners,
+            flexible: self.flexible,
+            frame_spec: self.frame,
             constraints: self.constraints,
             constrained_names: self.constrained_names,
             reference: self.reference.unwrap_or(TimeLaw::ZERO),
@@ -448,8 +560,10 @@ struct FrameTerms {
 /// A mechanism assembled from bodies and force elements.
 ///
 /// Coordinates: the free coordinates of every body, body by body in the order
-/// added, axes in the order `x, y, z, rx, ry, rz`. `M` is diagonal. The
-/// generalised force is
+/// added, axes in the order `x, y, z, rx, ry, rz`, and those of every
+/// [`FlexibleBody`] in the order added (all free, contiguous). `M` is diagonal
+/// except for the full block `M_f` of each flexible body. The generalised
+/// force is
 /// ```text
 /// F(t, q, q') = F_0 − K_lin q − C_lin q'            linear elements, stamped once
 ///             + Σ_e F_e(t, q, q')                   every other element
@@ -462,7 +576,9 @@ pub struct Assembly {
     bodies: Vec<BodyRecord>,
     names: Vec<String>,
     masses: Vec<f64>,
-    owners: Vec<(BodyId, Axis)>,
+    owners: Vec<CoordinateOwner>,
+    flexible: Vec<FlexibleRecord>,
+    frame_spec: Option<RotatingFrame>,
     constraints: Vec<Constraint>,
     constrained_names: Vec<String>,
     reference: TimeLaw,
@@ -493,9 +609,57 @@ impl Assembly {
         self.masses.len()
     }
 
-    /// Diagonal of `M` [kg or kg·m²].
+    /// Diagonal of `M` [kg or kg·m²] (the whole `M` unless a flexible body
+    /// adds a full block: see [`has_full_mass`](Self::has_full_mass)).
     pub fn masses(&self) -> &[f64] {
         &self.masses
+    }
+
+    /// True when a flexible body makes `M` non-diagonal.
+    pub fn has_full_mass(&self) -> bool {
+        self.flexible
+            .iter()
+            .any(|f| !f.body.mass.is_diagonal())
+    }
+
+    /// The flexible bodies with the offsets of their coordinates.
+    pub fn flexible_bodies(&self) -> &[FlexibleRecord] {
+        &self.flexible
+    }
+
+    /// The flexible body called `name`.
+    pub fn flexible_id(&self, name: &str) -> Option<FlexibleId> {
+        self.flexible
+            .iter()
+            .position(|f| f.body.name == name)
+            .map(|i| FlexibleId(i as u32))
+    }
+
+    /// Who owns free coordinate `i`: a rigid body's axis or a flexible body's coordinate.
+    pub fn coordinate_owner(&self, i: usize) -> CoordinateOwner {
+        self.owners[i]
+    }
+
+    /// Re-opens the assembly for more bodies and elements (the coordinate,
+    /// element, phase and output handles stay valid): a model built by a
+    /// builder function extended with, e.g., a flexible housing.
+    pub fn into_builder(self) -> AssemblyBuilder {
+        AssemblyBuilder {
+            bodies: self.bodies,
+            names: self.names,
+            masses: self.masses,
+            owners: self.owners,
+            flexible: self.flexible,
+            constraints: self.constraints,
+            constrained_names: self.constrained_names,
+            reference: Some(self.reference),
+            phases: self.phases,
+            elements: self.elements,
+            element_names: self.element_names,
+            outputs: self.outputs,
+            output_names: self.output_names,
+            frame: self.frame_spec,
+        }
     }
 
     /// The bodies with their coordinate handles.
@@ -516,9 +680,20 @@ impl Assembly {
         self.bodies.get(body.index())?.dofs[axis.index()]
     }
 
-    /// Body and axis of free coordinate `i`.
+    /// Body and axis of free coordinate `i` of a rigid body.
+    ///
+    /// # Panics
+    /// For a coordinate of a flexible body (it has no axis): use
+    /// [`coordinate_owner`](Self::coordinate_owner), which covers every coordinate.
     pub fn owner(&self, i: usize) -> (BodyId, Axis) {
-        self.owners[i]
+        match self.owners[i] {
+            CoordinateOwner::Body(b, a) => (b, a),
+            CoordinateOwner::Flexible(f, k) => panic!(
+                "coordinate {i} ({}) is coordinate {k} of flexible body #{}, not a body axis",
+                self.names[i],
+                f.index()
+            ),
+        }
     }
 
     /// Name of any coordinate (free or constrained).
@@ -913,8 +1088,19 @@ impl StructuralSystem for Assembly {
         self.names[i].clone()
     }
 
+    /// `M`: the diagonal of the rigid bodies' masses and inertias, with each
+    /// flexible body's full block `M_f` in place.
     fn mass_matrix(&self) -> DenseMatrix {
-        DenseMatrix::from_diagonal(&self.masses)
+        let mut m = DenseMatrix::from_diagonal(&self.masses);
+        for f in &self.flexible {
+            let r = f.body.size();
+            for j in 0..r {
+                for i in 0..r {
+                    m[(f.offset + i, f.offset + j)] = f.body.mass[(i, j)];
+                }
+            }
+        }
+        m
     }
 
     #[inline]

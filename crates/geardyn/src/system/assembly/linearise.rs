@@ -259,6 +259,13 @@ impl GyroscopicLinearisation {
 impl Assembly {
     /// The linearisation about `point` with the frame terms split off.
     pub fn linearise_gyroscopic(&self, point: &OperatingPoint) -> Result<GyroscopicLinearisation> {
+        if self.has_full_mass() {
+            return Err(Error::mechanism(
+                "gyroscopic modes need a diagonal mass matrix; a flexible body adds a full \
+                 block (use the undamped or damped modes of the linearisation instead)"
+                    .to_string(),
+            ));
+        }
         let op = self.linearise_at(point)?;
         let omega = self.frame_speed(op.t);
         let (g, kw) = self.frame_matrices();

@@ -15,6 +15,7 @@
 //! |---|---|---|
 //! | [`DofId`], [`BodyId`], [`ElementId`], [`PhaseId`], [`OutputId`] | `handles.rs` | typed indices |
 //! | [`Body`], [`Axis`], [`DofSet`], [`Constraint`] | `body.rs` | torsional, planar, spatial or any set of axes; free, fixed or prescribed |
+//! | [`FlexibleBody`], [`FlexibleId`], [`CoordinateOwner`] | `flexible.rs` | super-elements with full `M_f`, `K_f`, `C_f` (a reduced FE housing) |
 //! | [`TimeLaw`] | `time_law.rs` | constant, polynomial, harmonic, clamped ramp, table, pulse |
 //! | [`Coupling`] | `coupling.rs` | `δ = aᵀ q` |
 //! | [`Context`], [`Coordinates`], [`Forces`], [`Jacobian`], [`PhaseSource`] | `context.rs` | what an element sees |
@@ -36,6 +37,7 @@ mod assembly;
 mod body;
 mod context;
 mod coupling;
+mod flexible;
 mod force_element;
 mod frame;
 mod handles;
@@ -49,6 +51,9 @@ pub use context::{
     TangentRule,
 };
 pub use coupling::{Coupling, MAX_COUPLING_DOFS};
+pub use flexible::{
+    CoordinateOwner, FlexibleBody, FlexibleId, FlexibleRecord, FLEXIBLE_SYMMETRY_TOLERANCE,
+};
 pub use force_element::{ForceElement, LinearStamp};
 pub use frame::RotatingFrame;
 pub use handles::{BodyDofs, BodyId, DofId, ElementId, OutputId, PhaseId};

@@ -1,0 +1,349 @@
+//! `geardyn housing <modes|reduce|couple> [--params FILE.toml] [--set PATH=VALUE] [-o DIR] [--json]`:
+//! finite-element housings (issue 17, docs/models/housing.md). The command parses,
+//! calls the library (`geardyn::fem`), writes the typed result and draws.
+use crate::common::{info, input_error, lib_error, out_dir, read_text, Bar, CommonArgs};
+use crate::output::{emit_json, write_result};
+use crate::plot::{line_plot, Series};
+use anyhow::Result;
+use geardyn::fem::couple::{couple_analysis, CoupledAnalysis, Coupled};
+use geardyn::fem::{HousingModes, HousingReduction};
+use geardyn::scenario::housing::{repository_root, HousingFile, HOUSING_TOML};
+use geardyn::scenario::housing_coupling::{CouplingFile, COUPLED_TOML};
+use std::path::{Path, PathBuf};
+
+/// `geardyn example housing`: the free–free housing (`scenarios/housing.toml`).
+pub const EXAMPLE_TOML: &str = HOUSING_TOML;
+/// `geardyn example housing-coupled`: the reducer in its housing (`scenarios/housing-coupled.toml`).
+pub const COUPLED_EXAMPLE_TOML: &str = COUPLED_TOML;
+
+/// Extra flags of `modes` and `reduce`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ExportArgs {
+    /// Also write K and M of the FE model as Matrix Market (`housing_K.mtx`, `housing_M.mtx` in
+    /// the output folder; `reduce` adds the reduced `housing_Kr.mtx`, `housing_Mr.mtx`) for
+    /// `scipy.io.mmread` (tools/fem/eigsh_compare.py solves them with ARPACK).
+    #[arg(long)]
+    pub export_matrices: bool,
+}
+
+/// Analyses of a housing file.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Lowest modes of the FE housing (free–free, clamped or on springs) by shift-invert Lanczos: frequencies [Hz], residuals, each mode's kind (bending, torsion, axial compression, shell, local) and the shapes at the sensors (modes.csv, summary.json, modes.vtu for ParaView, frequencies.png).
+    Modes {
+        #[command(flatten)]
+        common: CommonArgs,
+        #[command(flatten)]
+        export: ExportArgs,
+    },
+    /// Craig–Bampton reduction to the [[interface]] master nodes (6 DOF each) plus fixed-interface modes: the reduced body's frequencies [Hz], the interface modes, the sensor recovery rows (reduced.csv, interface_modes.csv, summary.json, interface_modes.vtu).
+    Reduce {
+        #[command(flatten)]
+        common: CommonArgs,
+        #[command(flatten)]
+        export: ExportArgs,
+    },
+    /// The reducer coupled to its housing (a coupling file: housing file, planetary scenario, seats and stiffnesses): coupled modes [Hz] with the housing's share, and the transient with the housing's own surface accelerations at the sensors [m/s²], point-sampled at the bench rate and anti-alias filtered (modes.csv, time.csv, sensors.csv, summary.json, coupled_modes.vtu, sensors.png).
+    Couple {
+        #[command(flatten)]
+        common: CommonArgs,
+        /// Only the coupled modes (skip the transient).
+        #[arg(long)]
+        modes_only: bool,
+    },
+}
+
+/// Runs a housing analysis.
+pub fn run(cmd: Command) -> Result<()> {
+    match cmd {
+        Command::Modes { common, export } => {
+            let (file, label) = load_housing(&common)?;
+            let dir = out_dir(&common)?;
+            let h = geardyn::fem::load(&file).map_err(lib_error(&label))?;
+            let r = geardyn::fem::modes_of(&h, &file).map_err(lib_error(&label))?;
+            if let Some(d) = &dir {
+                write_modes(d, &r)?;
+                if export.export_matrices {
+                    geardyn::fem::export_matrices(&h.model, &d.join("housing"))
+                        .map_err(lib_error(&label))?;
+                }
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            } else {
+                print_modes(&r);
+            }
+        }
+        Command::Reduce { common, export } => {
+            let (file, label) = load_housing(&common)?;
+            let dir = out_dir(&common)?;
+            let h = geardyn::fem::load(&file).map_err(lib_error(&label))?;
+            let r = geardyn::fem::reduce_of(&h, &file).map_err(lib_error(&label))?;
+            if let Some(d) = &dir {
+                write_reduction(d, &h, &r)?;
+                if export.export_matrices {
+                    geardyn::fem::export_matrices(&h.model, &d.join("housing"))
+                        .map_err(lib_error(&label))?;
+                    geardyn::fem::export_reduced(&r.body, &d.join("housing"))
+                        .map_err(lib_error(&label))?;
+                }
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            } else {
+                println!(
+                    "reduced body: {} coordinates ({} masters × 6 + {} fixed-interface modes) of {} FE DOF",
+                    r.body.size,
+                    r.body.masters.len(),
+                    r.body.interface_mode_hz.len(),
+                    r.body.n_dof
+                );
+                for (j, f) in r.reduced_hz.iter().enumerate().take(20) {
+                    println!("{:>3}  {:>10.2} Hz", j + 1, f);
+                }
+            }
+        }
+        Command::Couple { common, modes_only } => {
+            let (file, label) = load_coupling(&common)?;
+            let dir = out_dir(&common)?;
+            let (r, c) = couple_analysis(&file, !modes_only, &Bar::new()).map_err(lib_error(&label))?;
+            if let Some(d) = &dir {
+                write_couple(d, &r, &c)?;
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            } else {
+                print_couple(&r);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The document of `--params` (or the built-in `default`) with every `--set` applied,
+/// and the folder relative paths start from.
+fn document(common: &CommonArgs, default: &str, what: &str) -> Result<(toml::Table, String, PathBuf)> {
+    let (text, label, base) = match &common.params {
+        Some(path) => (
+            read_text(path, what)?,
+            path.display().to_string(),
+            path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        ),
+        // The built-in examples' paths start at the repository root.
+        None => (default.to_string(), "built-in defaults".to_string(), repository_root()),
+    };
+    let mut doc = geardyn::scenario::load::parse_document(&text, &label).map_err(input_error)?;
+    for s in &common.set {
+        let o = geardyn::scenario::load::Override::parse(s).map_err(input_error)?;
+        geardyn::scenario::load::set_path(&mut doc, &o.path, o.value).map_err(input_error)?;
+    }
+    let label = if common.set.is_empty() {
+        label
+    } else {
+        format!("{label} (with --set)")
+    };
+    Ok((doc, label, base))
+}
+
+/// A housing file is a whole housing (not merged onto a default); `--set` applies to it.
+fn load_housing(common: &CommonArgs) -> Result<(HousingFile, String)> {
+    let (doc, label, base) = document(common, EXAMPLE_TOML, "housing file")?;
+    let mut file: HousingFile =
+        geardyn::scenario::load::from_document(doc, &label).map_err(input_error)?;
+    file.base_dir = base;
+    file.label = label.clone();
+    file.validate().map_err(input_error)?;
+    Ok((file, label))
+}
+
+/// A coupling file (whole); `--set` applies to it.
+fn load_coupling(common: &CommonArgs) -> Result<(CouplingFile, String)> {
+    let (doc, label, base) = document(common, COUPLED_EXAMPLE_TOML, "coupling file")?;
+    let mut file: CouplingFile =
+        geardyn::scenario::load::from_document(doc, &label).map_err(input_error)?;
+    file.base_dir = base;
+    file.label = label.clone();
+    file.validate().map_err(input_error)?;
+    Ok((file, label))
+}
+
+fn print_modes(r: &HousingModes) {
+    println!(
+        "{} nodes, {} DOF, {:.1} kg; {} rigid-body modes",
+        r.nodes, r.dofs, r.mass_kg, r.rigid_body_modes
+    );
+    for (j, (f, k)) in r.frequencies_hz.iter().zip(&r.kinds).enumerate() {
+        println!("{:>3}  {:>10.2} Hz  {}", j + 1, f, k.kind);
+    }
+}
+
+fn print_couple(r: &CoupledAnalysis) {
+    println!(
+        "{} coordinates: {} gear + {} housing ({} FE DOF)",
+        r.modes.dofs, r.modes.gear_dofs, r.modes.housing_dofs, r.fe_dofs
+    );
+    for m in r.modes.modes.iter().take(20) {
+        println!(
+            "{:>3}  {:>10.2} Hz  {:<8} housing share {:.3}",
+            m.order, m.hz, m.kind, m.housing_kinetic
+        );
+    }
+    if let Some(t) = &r.time {
+        for s in &t.sensors {
+            println!(
+                "{:<28} {:>8.2} … {:>8.2} m/s² (mean {:.2}) at {} Hz",
+                s.channel, s.stats.min, s.stats.max, s.stats.mean, t.sensor_rate_hz
+            );
+        }
+    }
+}
+
+/// `modes.csv`, `summary.json`, `modes.vtu`, `frequencies.png`.
+pub fn write_modes(dir: &Path, r: &HousingModes) -> Result<()> {
+    write_result(dir, r)?;
+    r.write_vtu(&dir.join("modes.vtu"))
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let index: Vec<f64> = (1..=r.frequencies_hz.len()).map(|i| i as f64).collect();
+    line_plot(
+        &dir.join("frequencies.png"),
+        "housing: natural frequencies",
+        "mode",
+        "frequency [Hz]",
+        vec![Series::points("", index, r.frequencies_hz.clone())],
+    )
+}
+
+/// `reduced.csv`, `interface_modes.csv`, `summary.json`, `interface_modes.vtu`.
+pub fn write_reduction(dir: &Path, h: &geardyn::fem::Housing, r: &HousingReduction) -> Result<()> {
+    write_result(dir, r)?;
+    let n = r.body.n_dof;
+    let first = 6 * r.body.masters.len();
+    let named: Vec<(String, &[f64])> = r
+        .body
+        .interface_mode_hz
+        .iter()
+        .enumerate()
+        .map(|(j, f)| {
+            let c = first + j;
+            (
+                geardyn::fem::vtu::mode_name(j, *f),
+                &r.body.basis[c * n..(c + 1) * n],
+            )
+        })
+        .collect();
+    geardyn::fem::vtu::write_vtu(&dir.join("interface_modes.vtu"), &h.model, &named)
+        .map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// `modes.csv` (and `time.csv`, `sensors.csv`), `summary.json`, `coupled_modes.vtu`
+/// (the housing part of each coupled mode), `sensors.png`.
+pub fn write_couple(dir: &Path, r: &CoupledAnalysis, c: &Coupled) -> Result<()> {
+    write_result(dir, r)?;
+    let fields: Vec<(String, Vec<f64>)> = r
+        .modes
+        .modes
+        .iter()
+        .zip(&r.modes.shapes)
+        .map(|(m, s)| {
+            (
+                geardyn::fem::vtu::mode_name(m.order - 1, m.hz),
+                c.housing_field(s),
+            )
+        })
+        .collect();
+    let named: Vec<(String, &[f64])> = fields.iter().map(|(n, f)| (n.clone(), &f[..])).collect();
+    geardyn::fem::vtu::write_vtu(&dir.join("coupled_modes.vtu"), &c.housing.model, &named)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let Some(t) = &r.time {
+        let time = t.sensor_series.column("t").unwrap_or(&[]).to_vec();
+        let series: Vec<Series> = t
+            .sensor_series
+            .iter()
+            .skip(1)
+            .filter(|(name, _)| name.ends_with("_tangential") || name.ends_with("_ring_sensor_acc"))
+            .map(|(name, v)| Series::line(name, time.clone(), v.to_vec()))
+            .collect();
+        line_plot(
+            &dir.join("sensors.png"),
+            &format!(
+                "housing sensors (tangential) at {} Hz, point-sampled (seed 001 Fig. 8)",
+                t.sensor_rate_hz
+            ),
+            "t [s]",
+            "acceleration [m/s²]",
+            series,
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_and_reduce_write_their_files() {
+        let dir = std::env::temp_dir().join(format!("geardyn-housing-{}", std::process::id()));
+        let common = |sub: &str, set: Vec<String>| CommonArgs {
+            params: None,
+            out: Some(dir.join(sub)),
+            json: false,
+            set,
+        };
+        run(Command::Modes {
+            common: common("modes", vec!["modes=8".into()]),
+            export: ExportArgs {
+                export_matrices: true,
+            },
+        })
+        .unwrap();
+        for f in ["modes.csv", "summary.json", "modes.vtu", "frequencies.png", "housing_K.mtx", "housing_M.mtx"] {
+            assert!(dir.join("modes").join(f).exists(), "{f}");
+        }
+        let csv = std::fs::read_to_string(dir.join("modes/modes.csv")).unwrap();
+        assert!(csv.starts_with("order,hz,kind_code,residual,4:x,4:y,4:z,5:x"), "{csv}");
+        run(Command::Reduce {
+            common: common("reduce", vec!["reduction.interface_modes=4".into()]),
+            export: ExportArgs {
+                export_matrices: false,
+            },
+        })
+        .unwrap();
+        for f in ["reduced.csv", "interface_modes.csv", "summary.json", "interface_modes.vtu"] {
+            assert!(dir.join("reduce").join(f).exists(), "{f}");
+        }
+        // A bad --set names the field and its range.
+        let e = run(Command::Modes {
+            common: common("bad", vec!["material[0].poisson_ratio=0.6".into()]),
+            export: ExportArgs {
+                export_matrices: false,
+            },
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("material[0].poisson_ratio") && e.contains("(-1, 0.5)"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn couple_modes_only_writes_its_files() {
+        let dir = std::env::temp_dir().join(format!("geardyn-couple-{}", std::process::id()));
+        run(Command::Couple {
+            common: CommonArgs {
+                params: None,
+                out: Some(dir.clone()),
+                json: false,
+                set: vec!["modes.count=10".into()],
+            },
+            modes_only: true,
+        })
+        .unwrap();
+        for f in ["modes.csv", "summary.json", "coupled_modes.vtu"] {
+            assert!(dir.join(f).exists(), "{f}");
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
