@@ -109,6 +109,9 @@ pub struct CoupledModel {
     ring_sensors: Vec<RingSensor>,
     assembly_outputs: usize,
     output_names: Vec<String>,
+    /// Starting guess of the static solve: the train's static deflection with its
+    /// dead zones taken up on the loaded flanks, the housing at rest.
+    static_guess: Vec<f64>,
 }
 
 fn member_err(k: usize, message: String) -> Error {
@@ -354,7 +357,10 @@ impl CoupledModel {
             }
         }
         output_names.push("input_speed".into());
+        let mut static_guess = train.static_deflection();
+        static_guess.resize(assembly.free_dofs(), 0.0);
         Ok(CoupledModel {
+            static_guess,
             assembly,
             gear_dofs,
             housing_offset,
@@ -365,6 +371,24 @@ impl CoupledModel {
             assembly_outputs,
             output_names,
         })
+    }
+
+    /// The static equilibrium under the load with mean laws (every mesh on its
+    /// loaded flank), by Newton from the train's own static deflection (so the
+    /// dead zones start taken up on the loaded flanks) with the housing at rest.
+    pub fn static_equilibrium(&self) -> Result<Vec<f64>> {
+        Ok(self
+            .assembly
+            .static_equilibrium(0.0, Some(&self.static_guess))?
+            .0)
+    }
+
+    /// The operating point of [`static_equilibrium`](Self::static_equilibrium).
+    pub fn static_point(&self) -> OperatingPoint {
+        OperatingPoint::StaticEquilibrium {
+            t: 0.0,
+            guess: Some(self.static_guess.clone()),
+        }
     }
 
     /// The housing sensor's acceleration (or displacement, for `q`) in direction
@@ -573,7 +597,7 @@ pub fn coupled_modes(
 ) -> Result<CoupledModes> {
     let a = &model.assembly;
     let n = a.dofs();
-    let (op, used) = match a.linearise_at(&OperatingPoint::static_equilibrium()) {
+    let (op, used) = match a.linearise_at(&model.static_point()) {
         Ok(op) => (op, "static"),
         Err(_) => (
             a.linearise_at(&OperatingPoint::Reference { t: 0.0 })?,
@@ -687,7 +711,7 @@ pub fn coupled_transient(
 ) -> Result<CoupledTransient> {
     let a = &model.assembly;
     let n = a.dofs();
-    let (q0, _, _) = a.static_equilibrium(0.0, None)?;
+    let q0 = model.static_equilibrium()?;
     let v0 = vec![0.0; n];
     let oversample = settings.oversample.max(1);
     let fs = settings.output_rate_hz * oversample as f64;

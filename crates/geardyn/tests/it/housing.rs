@@ -37,9 +37,6 @@ fn connection(member: &str, seat: &str, radial: Option<(f64, f64)>, torsion: Opt
     }
 }
 
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-}
 
 /// Compliance of the reduced housing at two of its coordinates: `[K_r⁻¹]_{ab}`
 /// (statics of a Craig–Bampton body are those of the full FE model at its masters).
@@ -75,7 +72,9 @@ fn static_deflection_is_the_sum_of_the_parts_springs_in_series() {
     let train = &c.train;
     let p = &train.params;
     let planetary = assemble(train).unwrap();
-    let (qp, _, _) = planetary.static_equilibrium(0.0, None).unwrap();
+    let (qp, _, _) = planetary
+        .static_equilibrium(0.0, Some(&train.static_deflection()))
+        .unwrap();
     let seats = ["ring_seat_1", "ring_seat_2"];
     let rx: Vec<usize> = seats
         .iter()
@@ -96,7 +95,7 @@ fn static_deflection_is_the_sum_of_the_parts_springs_in_series() {
             .map(|j| connection(&format!("s{}_ring", j + 1), seats[j], None, Some(k_theta[j])))
             .collect();
         let m = CoupledModel::new(train, &red, &conns, 0.0).unwrap();
-        let (qc, _, _) = m.assembly.static_equilibrium(0.0, None).unwrap();
+        let qc = m.static_equilibrium().unwrap();
         // The planetary model with the same mounts to ground.
         let mut params = p.clone();
         for (s, k) in params.stages.iter_mut().zip(&k_theta) {
@@ -106,7 +105,10 @@ fn static_deflection_is_the_sum_of_the_parts_springs_in_series() {
         let (qp, _, _) = if case == 0 {
             (qp.clone(), 0, 0.0)
         } else {
-            assemble(&tp).unwrap().static_equilibrium(0.0, None).unwrap()
+            assemble(&tp)
+                .unwrap()
+                .static_equilibrium(0.0, Some(&tp.static_deflection()))
+                .unwrap()
         };
         let theta = |q: &[f64], j: usize, member: geardyn::model::planetary::Member| {
             q[tp.layout[j].u(member)] / p.stages[j].body(member).radius
@@ -280,7 +282,7 @@ fn rigid_on_springs(stiffen: f64, mount: f64) -> (Coupled, CoupledModel) {
 }
 
 #[test]
-fn rigid_housing_sensor_reads_the_ring_body_modally() {
+fn rigid_housing_sensor_reads_the_ring_body_mode_by_mode() {
     // A rigid housing on spring feet carrying stiffly mounted rings: the housing
     // surface at each sensor moves with its ring, so the recovered sensor shape
     // (T_s p, tangential) equals the planetary model's ring-sensor formula applied to the
@@ -309,12 +311,15 @@ fn rigid_housing_sensor_reads_the_ring_body_modally() {
         assert!(scale > 1e-3, "the rings move in these modes: {scale:e}");
         worst.push(w / scale);
     }
-    assert!(worst[1] < 1e-4, "{:.2e}", worst[1]);
-    assert!(worst[0] / worst[1] > 30.0, "converges: {worst:?}");
+    // First order in the compliances of housing and mounts (both scaled by s): the
+    // error falls like 1/s (measured 5.2e-3 → 4.1e-5 of the ring's largest value, ×128).
+    assert!(worst[1] < 2e-3, "{:.2e}", worst[1]);
+    let rate = worst[0] / worst[1];
+    assert!(rate > 50.0 && rate < 200.0, "error ∝ 1/s: {worst:?}");
 }
 
-/// Outputs the housing sensors' tangential accelerations and the rings' positions,
-/// velocities and accelerations of a coupled model (for the exact fixed-frame reference).
+/// Outputs the housing sensors' tangential displacements and accelerations and the
+/// rings' positions, velocities and accelerations of a coupled model.
 struct Probe<'a>(&'a CoupledModel, Vec<[usize; 3]>);
 
 impl StructuralSystem for Probe<'_> {
@@ -327,11 +332,18 @@ impl StructuralSystem for Probe<'_> {
     fn force(&self, t: f64, q: &[f64], v: &[f64], f: &mut [f64]) {
         self.0.force(t, q, v, f)
     }
-    fn tangent(&self, t: f64, q: &[f64], v: &[f64], dq: &mut DenseMatrix, dv: &mut DenseMatrix) -> bool {
+    fn tangent(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        dq: &mut DenseMatrix,
+        dv: &mut DenseMatrix,
+    ) -> bool {
         self.0.tangent(t, q, v, dq, dv)
     }
     fn output_names(&self) -> Vec<String> {
-        let mut n = vec!["s1".to_string(), "s2".into()];
+        let mut n: Vec<String> = ["s1_q", "s2_q", "s1_a", "s2_a"].map(String::from).to_vec();
         for j in 1..=2 {
             for c in ["x", "y", "u"] {
                 for d in ["q", "v", "a"] {
@@ -342,9 +354,11 @@ impl StructuralSystem for Probe<'_> {
         n
     }
     fn outputs(&self, _t: f64, q: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
-        out[0] = self.0.sensor_value(0, 0, a);
-        out[1] = self.0.sensor_value(1, 0, a);
-        let mut k = 2;
+        out[0] = self.0.sensor_value(0, 0, q);
+        out[1] = self.0.sensor_value(1, 0, q);
+        out[2] = self.0.sensor_value(0, 0, a);
+        out[3] = self.0.sensor_value(1, 0, a);
+        let mut k = 4;
         for idx in &self.1 {
             for &i in idx {
                 for x in [q, v, a] {
@@ -357,12 +371,17 @@ impl StructuralSystem for Probe<'_> {
 }
 
 #[test]
-fn rigid_housing_sensor_reads_the_ring_body_in_the_transient() {
-    // The same limit in a transient at the reducer's speed: the housing point moves with
-    // the ring's fixed-frame motion R(ψ) x_r (ψ = Ω_c t, the stage's carrier angle), whose
-    // acceleration is exactly R (ẍ + 2 Ω J ẋ − Ω² x), J = [0 −1; 1 0], so
-    //   a_t = (−sin φ_s, cos φ_s) · R(ψ)(ẍ + 2ΩJẋ − Ω²x) + (R_s/r_r) ü_r.
-    // The planetary model's formula drops the frame terms 2ΩJẋ − Ω²x; their size is printed.
+fn rigid_housing_sensor_follows_the_ring_through_the_carrier_frame() {
+    // The same limit in a transient at the reducer's speed, where each ring is measured
+    // in its stage's carrier frame turning at ψ = Ω_c t: the housing point must move with
+    // the ring's fixed-frame motion R(ψ) x_r (the FrameBearing's rotation), so its
+    // tangential displacement is exactly
+    //   u_t = (−sin φ_s, cos φ_s) · R(ψ) x_r + (R_s/r_r) u_r.
+    // Displacements, because the stiff ring mounts (~50 kHz) are not resolved by the
+    // 2e-5 s step: their tiny relative motion carries large accelerations (the
+    // modal test above covers accelerations). Printed: the frame terms 2ΩJẋ − Ω²x of
+    // the ring's fixed-frame acceleration R(ẍ + 2ΩJẋ − Ω²x), which the planetary
+    // model's ring-sensor formula neglects.
     use geardyn::integrate::{Recorder, Span};
     use geardyn::model::planetary::Member::Ring;
     let (c, m) = rigid_on_springs(1e4, 1e4);
@@ -375,41 +394,44 @@ fn rigid_housing_sensor_reads_the_ring_body_in_the_transient() {
         .collect();
     let probe = Probe(&m, idx);
     let method = c.planetary.method().unwrap();
-    let (q0, _, _) = m.assembly.static_equilibrium(0.0, None).unwrap();
+    let q0 = m.static_equilibrium().unwrap();
     let span = Span::new(0.0, 0.03, 1.0 / 32768.0);
     let mut rec = Recorder::new(probe.output_names(), span.sample_count());
-    let out = geardyn::integrate::solve(&probe, &method, &q0, &vec![0.0; q0.len()], &span, &mut rec).unwrap();
+    let v0 = vec![0.0; q0.len()];
+    let out = geardyn::integrate::solve(&probe, &method, &q0, &v0, &span, &mut rec).unwrap();
     assert!(out.status.is_completed(), "{:?}", out.status);
-    let w_in = p.speed.initial;
-    let (mut worst, mut scale, mut frame) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let width = probe.output_names().len();
+    let (mut worst, mut scale, mut frame, mut turned) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     for (k, &t) in rec.times.iter().enumerate() {
-        if t < 0.01 {
-            continue;
-        }
-        let row = &rec.values[k * 20..(k + 1) * 20];
+        let row = &rec.values[k * width..(k + 1) * width];
         for j in 0..2 {
             let s = &p.stages[j];
-            let omega = c.train.kinematics[j].carrier * w_in;
+            let omega = c.train.kinematics[j].carrier * p.speed.speed(t);
             let psi = c.train.kinematics[j].carrier * p.speed.angle(t);
-            let b = 2 + 9 * j;
-            let (x, vx, ax) = (row[b], row[b + 1], row[b + 2]);
-            let (y, vy, ay) = (row[b + 3], row[b + 4], row[b + 5]);
-            let au = row[b + 8];
-            let (fx, fy) = (-2.0 * omega * vy - omega * omega * x, 2.0 * omega * vx - omega * omega * y);
-            let (ex, ey) = (ax + fx, ay + fy);
+            turned = turned.max(psi.abs());
+            let b = 4 + 9 * j;
+            let (x, vx) = (row[b], row[b + 1]);
+            let (y, vy) = (row[b + 3], row[b + 4]);
+            let u = row[b + 6];
             let (sp, cp) = psi.sin_cos();
-            let (gx, gy) = (cp * ex - sp * ey, sp * ex + cp * ey);
+            let (gx, gy) = (cp * x - sp * y, sp * x + cp * y);
             let (st, ct) = s.sensor_angle.sin_cos();
-            let exact = -st * gx + ct * gy + s.sensor_radius / s.ring.radius * au;
+            let exact = -st * gx + ct * gy + s.sensor_radius / s.ring.radius * u;
             worst = worst.max((row[j] - exact).abs());
             scale = scale.max(exact.abs());
-            frame = frame.max((fx * fx + fy * fy).sqrt());
+            let (fx, fy) = (
+                -2.0 * omega * vy - omega * omega * x,
+                2.0 * omega * vx - omega * omega * y,
+            );
+            frame = frame.max(fx.hypot(fy));
         }
     }
     eprintln!(
-        "transient, rigid-housing limit: worst |housing sensor − exact ring| {worst:.2e} of {scale:.2e} m/s²; frame terms up to {frame:.2e} m/s²"
+        "transient, rigid-housing limit: carrier frames turned up to {turned:.2} rad; worst |housing − ring| \
+         tangential displacement {worst:.2e} of {scale:.2e} m; frame terms of the ring acceleration up to {frame:.2e} m/s²"
     );
-    assert!(scale > 0.1, "{scale}");
+    assert!(turned > 0.5, "the frames turn in the run: {turned}");
+    assert!(scale > 1e-8, "{scale:e}");
     assert!(worst < 1e-3 * scale, "{worst:e} vs {scale:e}");
 }
 

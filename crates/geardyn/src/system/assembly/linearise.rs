@@ -71,9 +71,22 @@ pub struct OperatingLinearisation {
 /// Newton iteration budget of the static solve.
 pub const STATIC_MAX_ITERATIONS: usize = 200;
 
+/// The static solve also stops (after its first step) when
+/// `‖F̄‖∞ ≤ ROUND_OFF_RESIDUAL ‖J‖∞ ‖q‖∞`: the residual is at the round-off of the
+/// internal forces `J q` [-].
+pub const ROUND_OFF_RESIDUAL: f64 = 1e-13;
+
+/// `max_i Σ_j |a_ij|`.
+fn row_sum_norm(a: &DenseMatrix) -> f64 {
+    (0..a.rows)
+        .map(|i| (0..a.cols).map(|j| a[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
 impl Assembly {
-    /// Solves `F̄(t, q, 0) = 0`. Converged when `‖Δq‖∞ ≤ 1e-13 ‖q‖∞ + 1e-30`
-    /// or `‖F̄‖∞ ≤ 1e-12 × (largest constant force, 1e-12 N floor)`. Fails on a
+    /// Solves `F̄(t, q, 0) = 0`. Converged when `‖Δq‖∞ ≤ 1e-13 ‖q‖∞ + 1e-30`,
+    /// `‖F̄‖∞ ≤ 1e-12 × (largest constant force, 1e-12 N floor)`, or (after the
+    /// first step) `‖F̄‖∞ ≤` [`ROUND_OFF_RESIDUAL`] `‖J‖∞ ‖q‖∞`. Fails on a
     /// singular tangent (a free rigid-body motion: give the mechanism a drive
     /// or support) or after [`STATIC_MAX_ITERATIONS`].
     pub fn static_equilibrium(
@@ -117,6 +130,13 @@ impl Assembly {
                 &mut dq,
                 &mut dv,
             );
+            // At the round-off of the internal forces: with stiff parts (a rigid
+            // housing, a stiff mount) ‖K q‖ is many orders above the load, and
+            // neither test above can be met in floating point.
+            let internal = row_sum_norm(&dq) * q.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+            if iteration > 1 && residual <= ROUND_OFF_RESIDUAL * internal {
+                return Ok((q, iteration - 1, residual));
+            }
             if !lu.factor(&dq.data) {
                 return Err(Error::mechanism(format!(
                     "static equilibrium: the tangent stiffness is singular, so the mechanism \

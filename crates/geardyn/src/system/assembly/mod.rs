@@ -58,7 +58,8 @@ pub use force_element::{ForceElement, LinearStamp};
 pub use frame::RotatingFrame;
 pub use handles::{BodyDofs, BodyId, DofId, ElementId, OutputId, PhaseId};
 pub use linearise::{
-    GyroscopicLinearisation, OperatingLinearisation, OperatingPoint, STATIC_MAX_ITERATIONS,
+    GyroscopicLinearisation, OperatingLinearisation, OperatingPoint, ROUND_OFF_RESIDUAL,
+    STATIC_MAX_ITERATIONS,
 };
 pub use time_law::TimeLaw;
 
