@@ -17,6 +17,7 @@ mod common;
 mod output;
 mod plot;
 mod report;
+mod stage;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -68,6 +69,9 @@ enum Command {
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         out: PathBuf,
     },
+    /// Parameter studies over any analysis: runs in parallel, shards, resume, a Parquet/CSV table (docs/studies.md).
+    #[command(subcommand)]
+    Study(cmd::study::Command),
     /// Throughput benchmarks of the integrators and models.
     Bench {
         /// Print one JSON document.
@@ -87,6 +91,7 @@ enum ExampleModel {
     MechanismPlanetary,
     Housing,
     HousingCoupled,
+    Study,
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -102,6 +107,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 ExampleModel::MechanismPlanetary => cmd::mechanism::EXAMPLES[2].1,
                 ExampleModel::Housing => cmd::housing::EXAMPLE_TOML,
                 ExampleModel::HousingCoupled => cmd::housing::COUPLED_EXAMPLE_TOML,
+                ExampleModel::Study => cmd::study::EXAMPLE_TOML,
             };
             print!("{text}");
             Ok(())
@@ -116,13 +122,19 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::MeshStiffness(a) => cmd::roller_screw::run_mesh_stiffness(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Reproduce { target, out } => report::run(target, &out),
+        Command::Study(c) => cmd::study::run(c),
         Command::Bench { json } => bench::run(json),
     }
 }
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
+    stage::install_signal_handlers();
+    let result = run(cli).and_then(|()| stage::commit_all());
+    if result.is_err() {
+        stage::abort_all();
+    }
+    if let Err(e) = result {
         // 2: bad input (nothing was computed); 1: a run that failed, or I/O.
         let code = if e.downcast_ref::<common::InputError>().is_some() {
             2

@@ -2,6 +2,17 @@
 use super::{find_divergence, Observer, Outcome, Span, Stats, Status};
 use crate::system::OdeSystem;
 
+/// Steps between two stop requests ([`Observer::cancelled`]) besides the
+/// ~100 progress reports of a run, so that a long run (hours of simulated
+/// time in 1 % chunks of minutes) stops within a fraction of a second of a
+/// request, e.g. Ctrl-C in Python. A counter test and a virtual call: no
+/// allocation, and the numbers do not change unless the run is stopped.
+/// A power of two, so the `% CANCEL_POLL_STEPS` test is a mask.
+pub(super) const CANCEL_POLL_STEPS: u64 = 2048;
+
+/// Steps between two divergence checks of a fixed-step run (and the last step).
+pub(crate) const DIVERGENCE_CHECK_EVERY: u64 = 16;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Scheme {
     Euler,
@@ -90,7 +101,17 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
 
     let total = ((span.t_end - span.t0) / h - 1e-9).ceil().max(1.0) as u64;
     let progress_every = (total / 100).max(1);
+    let mut until_progress = progress_every;
+    let mut until_check = DIVERGENCE_CHECK_EVERY;
     let mut status = Status::Completed;
+    let next_sample_time = |k: usize| {
+        if k < n_samples {
+            span.sample_time(k)
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut t_sample = next_sample_time(next_sample);
     for k in 0..total {
         let t_next = if k + 1 == total {
             span.t_end
@@ -100,47 +121,53 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         let hh = t_next - t;
         match scheme {
             Scheme::Euler => {
-                for i in 0..n {
-                    x_new[i] = x[i] + hh * f[i];
+                for ((xn, xi), fi) in x_new.iter_mut().zip(&x).zip(&f) {
+                    *xn = xi + hh * fi;
                 }
             }
             Scheme::Rk4 => {
                 let half = 0.5 * hh;
-                for i in 0..n {
-                    tmp[i] = x[i] + half * f[i];
+                for ((ti, xi), fi) in tmp.iter_mut().zip(&x).zip(&f) {
+                    *ti = xi + half * fi;
                 }
                 system.rhs(t + half, &tmp, &mut k2);
-                for i in 0..n {
-                    tmp[i] = x[i] + half * k2[i];
+                for ((ti, xi), ki) in tmp.iter_mut().zip(&x).zip(&k2) {
+                    *ti = xi + half * ki;
                 }
                 system.rhs(t + half, &tmp, &mut k3);
-                for i in 0..n {
-                    tmp[i] = x[i] + hh * k3[i];
+                for ((ti, xi), ki) in tmp.iter_mut().zip(&x).zip(&k3) {
+                    *ti = xi + hh * ki;
                 }
                 system.rhs(t_next, &tmp, &mut k4);
                 stats.rhs_evaluations += 3;
                 let sixth = hh / 6.0;
-                for i in 0..n {
-                    x_new[i] = x[i] + sixth * (f[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+                for (((((xn, xi), fi), a), b), c) in
+                    x_new.iter_mut().zip(&x).zip(&f).zip(&k2).zip(&k3).zip(&k4)
+                {
+                    *xn = xi + sixth * (fi + 2.0 * (a + b) + c);
                 }
             }
         }
-        if let Some((i, value)) = find_divergence(&x_new, span.divergence_limit) {
-            status = Status::Diverged {
-                t: t_next,
-                coordinate: system.state_name(i),
-                value,
-            };
-            break;
+        // Divergence: every DIVERGENCE_CHECK_EVERY steps and on the last one
+        // (a non-finite state stays non-finite, so nothing is missed; the
+        // reported time is at most that many steps late).
+        until_check -= 1;
+        if until_check == 0 || k + 1 == total {
+            until_check = DIVERGENCE_CHECK_EVERY;
+            if let Some((i, value)) = find_divergence(&x_new, span.divergence_limit) {
+                status = Status::Diverged {
+                    t: t_next,
+                    coordinate: system.state_name(i),
+                    value,
+                };
+                break;
+            }
         }
         system.rhs(t_next, &x_new, &mut f_new);
         stats.rhs_evaluations += 1;
         stats.steps += 1;
-        while next_sample < n_samples {
-            let ts = span.sample_time(next_sample);
-            if ts > t_next + 1e-9 * hh {
-                break;
-            }
+        while t_sample <= t_next + 1e-9 * hh {
+            let ts = t_sample;
             let theta = (ts - t) / hh;
             if theta >= 1.0 - 1e-9 {
                 system.outputs(ts, &x_new, &f_new, &mut out);
@@ -153,6 +180,7 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
             observer.observe(ts, &out);
             stats.samples += 1;
             next_sample += 1;
+            t_sample = next_sample_time(next_sample);
         }
         if n_g > 0 {
             system.switching_functions(t_next, &x_new, &mut g_new);
@@ -162,12 +190,15 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         std::mem::swap(&mut x, &mut x_new);
         std::mem::swap(&mut f, &mut f_new);
         t = t_next;
-        if (k + 1) % progress_every == 0 {
+        until_progress -= 1;
+        let report = until_progress == 0;
+        if report {
+            until_progress = progress_every;
             observer.progress((t - span.t0) / (span.t_end - span.t0));
-            if observer.cancelled() {
-                status = Status::Cancelled { t };
-                break;
-            }
+        }
+        if (report || (k + 1) % CANCEL_POLL_STEPS == 0) && observer.cancelled() {
+            status = Status::Cancelled { t };
+            break;
         }
     }
     Outcome {
@@ -175,5 +206,88 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         stats,
         t,
         state: x,
+    }
+}
+
+#[cfg(test)]
+mod cancel_poll_tests {
+    use super::CANCEL_POLL_STEPS;
+    use crate::integrate::{
+        integrate, solve, DormandPrince, Method, Newmark, Observer, Span, Status,
+    };
+    use crate::reference::ForcedOscillator;
+    use crate::system::FirstOrder;
+    use std::cell::Cell;
+
+    /// Asks to stop at the first poll and counts the polls.
+    struct StopAtOnce {
+        polls: Cell<u64>,
+        progress: u64,
+    }
+
+    impl Observer for StopAtOnce {
+        fn observe(&mut self, _t: f64, _outputs: &[f64]) {}
+        fn progress(&mut self, _fraction: f64) {
+            self.progress += 1;
+        }
+        fn cancelled(&self) -> bool {
+            self.polls.set(self.polls.get() + 1);
+            true
+        }
+    }
+
+    #[test]
+    fn a_stop_request_is_seen_within_the_poll_interval_not_only_at_1_percent() {
+        // 10^6 fixed steps: the first 1 % report is at step 10 000, the first
+        // poll at step 2048, where the run must stop (t = 2048 h exactly as
+        // the integrator computes it).
+        let osc = ForcedOscillator::standard();
+        let sys = FirstOrder::new(osc).unwrap();
+        let h = 1e-6;
+        let span = Span::new(0.0, 1.0, 1e-3);
+        for m in [Method::ForwardEuler { step: h }, Method::Rk4 { step: h }] {
+            let mut obs = StopAtOnce {
+                polls: Cell::new(0),
+                progress: 0,
+            };
+            let out = integrate(&sys, &m, &[0.01, 0.0], &span, &mut obs).unwrap();
+            assert_eq!(
+                out.status,
+                Status::Cancelled {
+                    t: CANCEL_POLL_STEPS as f64 * h
+                }
+            );
+            assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        }
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let nm = Method::Newmark(Newmark::average_acceleration(h));
+        let out = solve(&osc, &nm, &[0.01], &[0.0], &span, &mut obs).unwrap();
+        assert!(
+            matches!(out.status, Status::Cancelled { t } if (t - CANCEL_POLL_STEPS as f64 * h).abs() < 1e-12)
+        );
+        assert_eq!((obs.polls.get(), obs.progress), (1, 0));
+        // Dormand–Prince: stopped after at most 2048 attempts, long before 1 %.
+        let dp = Method::DormandPrince(DormandPrince {
+            max_step: 1e-5,
+            ..DormandPrince::default()
+        });
+        let mut obs = StopAtOnce {
+            polls: Cell::new(0),
+            progress: 0,
+        };
+        let out = integrate(
+            &sys,
+            &dp,
+            &[0.01, 0.0],
+            &Span::new(0.0, 100.0, 1.0),
+            &mut obs,
+        )
+        .unwrap();
+        assert!(matches!(out.status, Status::Cancelled { .. }));
+        assert!(out.stats.steps + out.stats.rejected_steps <= CANCEL_POLL_STEPS);
+        assert_eq!(obs.polls.get(), 1);
     }
 }
