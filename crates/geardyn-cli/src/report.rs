@@ -110,6 +110,19 @@ fn reducer(out: &Path) -> Result<Written> {
         "reducer/campbell",
         c::write_campbell(&sub(out, "reducer/campbell")?, &r.campbell)?,
     ));
+    use crate::cmd::housing as h;
+    let hr = &r.housing;
+    figs.extend(figures(
+        "reducer/housing/modes",
+        h::write_modes(&sub(out, "reducer/housing/modes")?, &hr.modes)?,
+    ));
+    crate::output::write_result(&sub(out, "reducer/housing/coupled_modes")?, &hr.coupled_modes)?;
+    let d = sub(out, "reducer/housing/coupled_time")?;
+    crate::output::write_result(&d, &hr.time)?;
+    figs.extend(figures(
+        "reducer/housing/coupled_time",
+        h::write_sensor_plot(&d, &hr.time)?,
+    ));
     Ok(Written {
         section,
         figures: figs,

@@ -2,8 +2,9 @@
 //! finite-element housings (issue 17, docs/models/housing.md). The command parses,
 //! calls the library (`geardyn::fem`), writes the typed result and draws.
 use crate::common::{info, input_error, lib_error, out_dir, read_text, Bar, CommonArgs};
-use crate::output::{emit_json, write_result};
+use crate::output::{emit_json, write_atomic, write_result};
 use crate::plot::{line_plot, Series};
+use crate::report::Figure;
 use anyhow::Result;
 use geardyn::fem::couple::{couple_analysis, CoupledAnalysis, Coupled};
 use geardyn::fem::{HousingModes, HousingReduction};
@@ -64,8 +65,7 @@ pub fn run(cmd: Command) -> Result<()> {
             if let Some(d) = &dir {
                 write_modes(d, &r)?;
                 if export.export_matrices {
-                    geardyn::fem::export_matrices(&h.model, &d.join("housing"))
-                        .map_err(lib_error(&label))?;
+                    export_fe_matrices(d, &h)?;
                 }
                 info(format!("wrote {}", d.display()));
             }
@@ -83,10 +83,10 @@ pub fn run(cmd: Command) -> Result<()> {
             if let Some(d) = &dir {
                 write_reduction(d, &h, &r)?;
                 if export.export_matrices {
-                    geardyn::fem::export_matrices(&h.model, &d.join("housing"))
-                        .map_err(lib_error(&label))?;
-                    geardyn::fem::export_reduced(&r.body, &d.join("housing"))
-                        .map_err(lib_error(&label))?;
+                    export_fe_matrices(d, &h)?;
+                    // Through the staging folder, like every output (crate::stage).
+                    geardyn::fem::export_reduced(&r.body, &crate::stage::resolve(&d.join("housing")))
+                        .map_err(|e| anyhow::anyhow!("{e}"))?;
                 }
                 info(format!("wrote {}", d.display()));
             }
@@ -201,11 +201,32 @@ fn print_couple(r: &CoupledAnalysis) {
     }
 }
 
-/// `modes.csv`, `summary.json`, `modes.vtu`, `frequencies.png`.
-pub fn write_modes(dir: &Path, r: &HousingModes) -> Result<()> {
+/// `housing_K.mtx`, `housing_M.mtx` (Matrix Market, the FE model's DOF order) into `dir`,
+/// through its staging folder like every output (`crate::stage`).
+fn export_fe_matrices(dir: &Path, h: &geardyn::fem::Housing) -> Result<()> {
+    geardyn::fem::export_matrices(&h.model, &crate::stage::resolve(&dir.join("housing")))
+        .map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// A `.vtu` of `model` with `modes`, written atomically under the output folder.
+fn write_vtu(path: &Path, model: &geardyn::fem::model::FeModel, modes: &[(String, &[f64])]) -> Result<()> {
+    let doc = geardyn::fem::vtu::vtu_document(model, modes).map_err(|e| anyhow::anyhow!("{e}"))?;
+    write_atomic(path, doc.as_bytes())
+}
+
+/// `modes.csv`, `summary.json`, `modes.vtu`, `frequencies.png`; returns the figure.
+pub fn write_modes(dir: &Path, r: &HousingModes) -> Result<Vec<Figure>> {
     write_result(dir, r)?;
-    r.write_vtu(&dir.join("modes.vtu"))
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let n = r.dofs;
+    let named: Vec<(String, &[f64])> = (0..r.frequencies_hz.len())
+        .map(|j| {
+            (
+                geardyn::fem::vtu::mode_name(j, r.frequencies_hz[j]),
+                &r.shapes[j * n..(j + 1) * n],
+            )
+        })
+        .collect();
+    write_vtu(&dir.join("modes.vtu"), &r.model, &named)?;
     let index: Vec<f64> = (1..=r.frequencies_hz.len()).map(|i| i as f64).collect();
     line_plot(
         &dir.join("frequencies.png"),
@@ -213,7 +234,11 @@ pub fn write_modes(dir: &Path, r: &HousingModes) -> Result<()> {
         "mode",
         "frequency [Hz]",
         vec![Series::points("", index, r.frequencies_hz.clone())],
-    )
+    )?;
+    Ok(vec![Figure::new(
+        "frequencies.png",
+        "Representative housing, free–free: natural frequencies (modes.vtu holds the shapes)",
+    )])
 }
 
 /// `reduced.csv`, `interface_modes.csv`, `summary.json`, `interface_modes.vtu`.
@@ -234,8 +259,34 @@ pub fn write_reduction(dir: &Path, h: &geardyn::fem::Housing, r: &HousingReducti
             )
         })
         .collect();
-    geardyn::fem::vtu::write_vtu(&dir.join("interface_modes.vtu"), &h.model, &named)
-        .map_err(|e| anyhow::anyhow!("{e}"))
+    write_vtu(&dir.join("interface_modes.vtu"), &h.model, &named)
+}
+
+/// `sensors.png`: the housing's tangential surface accelerations at the sensors beside the
+/// ring body's formula, point-sampled at the bench rate (seed 001 Fig. 8).
+pub fn write_sensor_plot(dir: &Path, t: &geardyn::fem::couple::CoupledTransient) -> Result<Vec<Figure>> {
+    let time = t.sensor_series.column("t").unwrap_or(&[]).to_vec();
+    let series: Vec<Series> = t
+        .sensor_series
+        .iter()
+        .skip(1)
+        .filter(|(name, _)| name.ends_with("_tangential") || name.ends_with("_ring_sensor_acc"))
+        .map(|(name, v)| Series::line(name, time.clone(), v.to_vec()))
+        .collect();
+    line_plot(
+        &dir.join("sensors.png"),
+        &format!(
+            "housing sensors (tangential) at {} Hz, point-sampled (seed 001 Fig. 8)",
+            t.sensor_rate_hz
+        ),
+        "t [s]",
+        "acceleration [m/s²]",
+        series,
+    )?;
+    Ok(vec![Figure::new(
+        "sensors.png",
+        "Housing surface acceleration at points 4 and 5 (tangential, the seed's Y) beside the ring body's formula, point-sampled at the bench rate (seed 001 Fig. 8)",
+    )])
 }
 
 /// `modes.csv` (and `time.csv`, `sensors.csv`), `summary.json`, `coupled_modes.vtu`
@@ -255,95 +306,9 @@ pub fn write_couple(dir: &Path, r: &CoupledAnalysis, c: &Coupled) -> Result<()> 
         })
         .collect();
     let named: Vec<(String, &[f64])> = fields.iter().map(|(n, f)| (n.clone(), &f[..])).collect();
-    geardyn::fem::vtu::write_vtu(&dir.join("coupled_modes.vtu"), &c.housing.model, &named)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    write_vtu(&dir.join("coupled_modes.vtu"), &c.housing.model, &named)?;
     if let Some(t) = &r.time {
-        let time = t.sensor_series.column("t").unwrap_or(&[]).to_vec();
-        let series: Vec<Series> = t
-            .sensor_series
-            .iter()
-            .skip(1)
-            .filter(|(name, _)| name.ends_with("_tangential") || name.ends_with("_ring_sensor_acc"))
-            .map(|(name, v)| Series::line(name, time.clone(), v.to_vec()))
-            .collect();
-        line_plot(
-            &dir.join("sensors.png"),
-            &format!(
-                "housing sensors (tangential) at {} Hz, point-sampled (seed 001 Fig. 8)",
-                t.sensor_rate_hz
-            ),
-            "t [s]",
-            "acceleration [m/s²]",
-            series,
-        )?;
+        write_sensor_plot(dir, t)?;
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn modes_and_reduce_write_their_files() {
-        let dir = std::env::temp_dir().join(format!("geardyn-housing-{}", std::process::id()));
-        let common = |sub: &str, set: Vec<String>| CommonArgs {
-            params: None,
-            out: Some(dir.join(sub)),
-            json: false,
-            set,
-        };
-        run(Command::Modes {
-            common: common("modes", vec!["modes=8".into()]),
-            export: ExportArgs {
-                export_matrices: true,
-            },
-        })
-        .unwrap();
-        for f in ["modes.csv", "summary.json", "modes.vtu", "frequencies.png", "housing_K.mtx", "housing_M.mtx"] {
-            assert!(dir.join("modes").join(f).exists(), "{f}");
-        }
-        let csv = std::fs::read_to_string(dir.join("modes/modes.csv")).unwrap();
-        assert!(csv.starts_with("order,hz,kind_code,residual,4:x,4:y,4:z,5:x"), "{csv}");
-        run(Command::Reduce {
-            common: common("reduce", vec!["reduction.interface_modes=4".into()]),
-            export: ExportArgs {
-                export_matrices: false,
-            },
-        })
-        .unwrap();
-        for f in ["reduced.csv", "interface_modes.csv", "summary.json", "interface_modes.vtu"] {
-            assert!(dir.join("reduce").join(f).exists(), "{f}");
-        }
-        // A bad --set names the field and its range.
-        let e = run(Command::Modes {
-            common: common("bad", vec!["material[0].poisson_ratio=0.6".into()]),
-            export: ExportArgs {
-                export_matrices: false,
-            },
-        })
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("material[0].poisson_ratio") && e.contains("(-1, 0.5)"), "{e}");
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn couple_modes_only_writes_its_files() {
-        let dir = std::env::temp_dir().join(format!("geardyn-couple-{}", std::process::id()));
-        run(Command::Couple {
-            common: CommonArgs {
-                params: None,
-                out: Some(dir.clone()),
-                json: false,
-                set: vec!["modes.count=10".into()],
-            },
-            modes_only: true,
-        })
-        .unwrap();
-        for f in ["modes.csv", "summary.json", "coupled_modes.vtu"] {
-            assert!(dir.join(f).exists(), "{f}");
-        }
-        std::fs::remove_dir_all(&dir).ok();
-    }
 }

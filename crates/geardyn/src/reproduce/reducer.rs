@@ -13,7 +13,7 @@ use crate::scenario::planetary::PlanetaryFile;
 use crate::Result;
 
 /// The results behind the reducer section.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ReducerResults {
     /// Table 1 through `modes-compare` (test against FE, as printed).
     pub table_1: ModeComparison,
@@ -23,6 +23,9 @@ pub struct ReducerResults {
     pub time: TransientResult,
     /// Campbell diagram and run-up.
     pub campbell: CampbellResult,
+    /// The finite-element housing: free–free modes, the coupled modes and transient
+    /// ([`super::housing`]).
+    pub housing: super::HousingResults,
 }
 
 fn range(s: Option<&ChannelStats>) -> String {
@@ -151,11 +154,17 @@ pub fn reducer(monitor: &dyn Monitor) -> Result<(Section, ReducerResults)> {
         "Two-stage reducer of seed 001 (Table 3) on the generic planetary model ({} DOF, translational–torsional, carrier frame). \
 Kinematics and Eq. 2 are exact; modal verification reproduces Table 1's relative errors through `modes-compare` (the seed divides by the FE frequency). \
 Our lumped model has {} rotational modes, {} translational modes (in degenerate pairs) and {} planet modes (N = 3 has none), found from the shapes. \
-The seed's Table 1 modes are housing modes of a 168 586-node FE model (axial bending/torsion/compression of the casing), which a lumped gear model does not contain, so those rows compare different things. \
+The seed's Table 1 modes are housing modes of a 168 586-node FE model (axial bending/torsion/compression of the casing), which a lumped gear model does not contain, so those rows compare different things (the finite-element housing rows below give the housing's own modes). \
 The housing accelerations depend on inertias, supports and load that Table 3 does not give (choices in docs/models/planetary.md); they are reported, not tuned. \
 Stage-1's mesh frequency ({:.1} Hz) is above the 256 Hz Nyquist limit of the seed's 512 Hz bench sampling: the bench signal aliases. Campbell: {} crossings of mesh orders with natural frequencies up to {} rpm.\n",
         modes.dofs, c.rotational, c.translational, c.planet, mesh[0], campbell.crossings.len(), file.campbell.max_speed_rpm
     );
+    // The seed's housing side: the FE housing's own modes and sensors (issue 17).
+    let housing = super::housing(monitor)?;
+    let mut markdown = markdown;
+    markdown.push('\n');
+    markdown.push_str(&housing.markdown);
+    cmp.extend(housing.comparisons);
     Ok((
         Section {
             id: "reducer".into(),
@@ -168,6 +177,7 @@ Stage-1's mesh frequency ({:.1} Hz) is above the 256 Hz Nyquist limit of the see
             modes,
             time,
             campbell,
+            housing: housing.results,
         },
     ))
 }
