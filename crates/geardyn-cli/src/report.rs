@@ -116,7 +116,10 @@ fn reducer(out: &Path) -> Result<Written> {
         "reducer/housing/modes",
         h::write_modes(&sub(out, "reducer/housing/modes")?, &hr.modes)?,
     ));
-    crate::output::write_result(&sub(out, "reducer/housing/coupled_modes")?, &hr.coupled_modes)?;
+    crate::output::write_result(
+        &sub(out, "reducer/housing/coupled_modes")?,
+        &hr.coupled_modes,
+    )?;
     let d = sub(out, "reducer/housing/coupled_time")?;
     crate::output::write_result(&d, &hr.time)?;
     figs.extend(figures(

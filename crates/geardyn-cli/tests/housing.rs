@@ -85,7 +85,10 @@ fn modes_and_reduce_write_their_files_and_the_reduction_bounds_the_modes_from_ab
     // Free–free: the six rigid-body modes first, then elastic modes in ascending order.
     assert_eq!(v["rigid_body_modes"].as_u64(), Some(6));
     assert!(hz[..6].iter().all(|&f| f == 0.0), "{hz:?}");
-    assert!(hz[6] > 100.0 && hz.windows(2).all(|w| w[0] <= w[1]), "{hz:?}");
+    assert!(
+        hz[6] > 100.0 && hz.windows(2).all(|w| w[0] <= w[1]),
+        "{hz:?}"
+    );
     let dofs = v["dofs"].as_u64().unwrap() as usize;
     let names = files(&out);
     for f in [
@@ -105,7 +108,10 @@ fn modes_and_reduce_write_their_files_and_the_reduction_bounds_the_modes_from_ab
     // modes.csv: one row per mode, the frequencies as in the JSON (full precision).
     let csv = std::fs::read_to_string(out.join("modes.csv")).unwrap();
     let mut lines = csv.lines();
-    assert!(lines.next().unwrap().starts_with("order,hz,kind_code,residual,4:x"));
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("order,hz,kind_code,residual,4:x"));
     let csv_hz: Vec<f64> = lines
         .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
         .collect();
@@ -136,10 +142,21 @@ fn modes_and_reduce_write_their_files_and_the_reduction_bounds_the_modes_from_ab
     let rhz = floats(&r["reduced_hz"]);
     assert!(rhz[..6].iter().all(|&f| f.abs() < 1e-3 * hz[6]), "{rhz:?}");
     for j in 6..10 {
-        assert!(rhz[j] >= hz[j] * (1.0 - 1e-9), "mode {}: {} < {}", j + 1, rhz[j], hz[j]);
+        assert!(
+            rhz[j] >= hz[j] * (1.0 - 1e-9),
+            "mode {}: {} < {}",
+            j + 1,
+            rhz[j],
+            hz[j]
+        );
     }
     let names = files(&red);
-    for f in ["reduced.csv", "interface_modes.csv", "summary.json", "interface_modes.vtu"] {
+    for f in [
+        "reduced.csv",
+        "interface_modes.csv",
+        "summary.json",
+        "interface_modes.vtu",
+    ] {
         assert!(names.iter().any(|n| n == f), "{f} missing: {names:?}");
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -180,12 +197,7 @@ fn couple_modes_only_json_and_files() {
 
 #[test]
 fn bad_housing_input_gives_one_line_and_exit_code_2() {
-    let o = geardyn(&[
-        "housing",
-        "modes",
-        "--set",
-        "material[0].poisson_ratio=0.6",
-    ]);
+    let o = geardyn(&["housing", "modes", "--set", "material[0].poisson_ratio=0.6"]);
     assert_input_error(&o, &["material[0].poisson_ratio", "0.6", "(-1, 0.5)"]);
     let o = geardyn(&["housing", "modes", "--set", "mesh=no-such-mesh.msh"]);
     assert_input_error(&o, &["no-such-mesh.msh"]);

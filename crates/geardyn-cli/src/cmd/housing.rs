@@ -6,7 +6,7 @@ use crate::output::{emit_json, write_atomic, write_result};
 use crate::plot::{line_plot, Series};
 use crate::report::Figure;
 use anyhow::Result;
-use geardyn::fem::couple::{couple_analysis, CoupledAnalysis, Coupled};
+use geardyn::fem::couple::{couple_analysis, Coupled, CoupledAnalysis};
 use geardyn::fem::{HousingModes, HousingReduction};
 use geardyn::scenario::housing::{repository_root, HousingFile, HOUSING_TOML};
 use geardyn::scenario::housing_coupling::{CouplingFile, COUPLED_TOML};
@@ -85,8 +85,11 @@ pub fn run(cmd: Command) -> Result<()> {
                 if export.export_matrices {
                     export_fe_matrices(d, &h)?;
                     // Through the staging folder, like every output (crate::stage).
-                    geardyn::fem::export_reduced(&r.body, &crate::stage::resolve(&d.join("housing")))
-                        .map_err(|e| anyhow::anyhow!("{e}"))?;
+                    geardyn::fem::export_reduced(
+                        &r.body,
+                        &crate::stage::resolve(&d.join("housing")),
+                    )
+                    .map_err(|e| anyhow::anyhow!("{e}"))?;
                 }
                 info(format!("wrote {}", d.display()));
             }
@@ -108,7 +111,8 @@ pub fn run(cmd: Command) -> Result<()> {
         Command::Couple { common, modes_only } => {
             let (file, label) = load_coupling(&common)?;
             let dir = out_dir(&common)?;
-            let (r, c) = couple_analysis(&file, !modes_only, &Bar::new()).map_err(lib_error(&label))?;
+            let (r, c) =
+                couple_analysis(&file, !modes_only, &Bar::new()).map_err(lib_error(&label))?;
             if let Some(d) = &dir {
                 write_couple(d, &r, &c)?;
                 info(format!("wrote {}", d.display()));
@@ -125,7 +129,11 @@ pub fn run(cmd: Command) -> Result<()> {
 
 /// The document of `--params` (or the built-in `default`) with every `--set` applied,
 /// and the folder relative paths start from.
-fn document(common: &CommonArgs, default: &str, what: &str) -> Result<(toml::Table, String, PathBuf)> {
+fn document(
+    common: &CommonArgs,
+    default: &str,
+    what: &str,
+) -> Result<(toml::Table, String, PathBuf)> {
     let (text, label, base) = match &common.params {
         Some(path) => (
             read_text(path, what)?,
@@ -133,7 +141,11 @@ fn document(common: &CommonArgs, default: &str, what: &str) -> Result<(toml::Tab
             path.parent().map(Path::to_path_buf).unwrap_or_default(),
         ),
         // The built-in examples' paths start at the repository root.
-        None => (default.to_string(), "built-in defaults".to_string(), repository_root()),
+        None => (
+            default.to_string(),
+            "built-in defaults".to_string(),
+            repository_root(),
+        ),
     };
     let mut doc = geardyn::scenario::load::parse_document(&text, &label).map_err(input_error)?;
     for s in &common.set {
@@ -209,7 +221,11 @@ fn export_fe_matrices(dir: &Path, h: &geardyn::fem::Housing) -> Result<()> {
 }
 
 /// A `.vtu` of `model` with `modes`, written atomically under the output folder.
-fn write_vtu(path: &Path, model: &geardyn::fem::model::FeModel, modes: &[(String, &[f64])]) -> Result<()> {
+fn write_vtu(
+    path: &Path,
+    model: &geardyn::fem::model::FeModel,
+    modes: &[(String, &[f64])],
+) -> Result<()> {
     let doc = geardyn::fem::vtu::vtu_document(model, modes).map_err(|e| anyhow::anyhow!("{e}"))?;
     write_atomic(path, doc.as_bytes())
 }
@@ -264,7 +280,10 @@ pub fn write_reduction(dir: &Path, h: &geardyn::fem::Housing, r: &HousingReducti
 
 /// `sensors.png`: the housing's tangential surface accelerations at the sensors beside the
 /// ring body's formula, point-sampled at the bench rate (seed 001 Fig. 8).
-pub fn write_sensor_plot(dir: &Path, t: &geardyn::fem::couple::CoupledTransient) -> Result<Vec<Figure>> {
+pub fn write_sensor_plot(
+    dir: &Path,
+    t: &geardyn::fem::couple::CoupledTransient,
+) -> Result<Vec<Figure>> {
     let time = t.sensor_series.column("t").unwrap_or(&[]).to_vec();
     let series: Vec<Series> = t
         .sensor_series

@@ -89,7 +89,12 @@ impl FrameBearing {
 
     /// `f = k δ + c δ̇` in rotating-frame components [N], and `(sin ψ, cos ψ)`.
     #[inline]
-    fn force_vector(&self, ctx: &Context, q: &Coordinates, v: &Coordinates) -> ([f64; 2], (f64, f64)) {
+    fn force_vector(
+        &self,
+        ctx: &Context,
+        q: &Coordinates,
+        v: &Coordinates,
+    ) -> ([f64; 2], (f64, f64)) {
         let (s, c) = self.rotation(ctx, q, v);
         let d = self.dofs;
         // Rᵀ q_b = (c x_b + s y_b, −s x_b + c y_b)
@@ -223,8 +228,13 @@ mod tests {
         b.add_element("bearing", e).unwrap();
         b.add_element(
             "ground",
-            Bearing::new(b.body_dofs(h).unwrap(), None, [0.0; 2], BearingLaw::radial(3e6, 0.0))
-                .unwrap(),
+            Bearing::new(
+                b.body_dofs(h).unwrap(),
+                None,
+                [0.0; 2],
+                BearingLaw::radial(3e6, 0.0),
+            )
+            .unwrap(),
         )
         .unwrap();
         b.build().unwrap()
@@ -316,8 +326,13 @@ mod tests {
         .unwrap();
         b.add_element(
             "ground",
-            Bearing::new(b.body_dofs(h).unwrap(), None, [0.0; 2], BearingLaw::radial(3e6, 0.0))
-                .unwrap(),
+            Bearing::new(
+                b.body_dofs(h).unwrap(),
+                None,
+                [0.0; 2],
+                BearingLaw::radial(3e6, 0.0),
+            )
+            .unwrap(),
         )
         .unwrap();
         let reference = b.build().unwrap();

@@ -428,7 +428,11 @@ impl CoupledModel {
 /// Modal damping of a free or supported body: `C = M Φ diag(2 ζ ω_j) Φᵀ M` with
 /// the mass-normalised modes of `K φ = ω² M φ` (rigid-body modes get none), so
 /// that every elastic mode has the damping ratio `ζ` [N·s/m, …].
-pub fn modal_damping(mass: &DenseMatrix, stiffness: &DenseMatrix, zeta: f64) -> Result<DenseMatrix> {
+pub fn modal_damping(
+    mass: &DenseMatrix,
+    stiffness: &DenseMatrix,
+    zeta: f64,
+) -> Result<DenseMatrix> {
     let r = mass.rows;
     let mut c = DenseMatrix::zeros(r, r);
     if zeta == 0.0 {
@@ -443,7 +447,11 @@ pub fn modal_damping(mass: &DenseMatrix, stiffness: &DenseMatrix, zeta: f64) -> 
             ..Default::default()
         },
     )
-    .map_err(|e| Error::fem(format!("housing modal damping: eigen-solve of the reduced body: {e}")))?;
+    .map_err(|e| {
+        Error::fem(format!(
+            "housing modal damping: eigen-solve of the reduced body: {e}"
+        ))
+    })?;
     // B = M Φ (r × r), C = B diag(2ζω) Bᵀ.
     let mut bm = vec![0.0; r * r];
     for j in 0..r {
@@ -572,7 +580,10 @@ impl Tables for CoupledModes {
         let mut cols = vec![
             (
                 "order".to_string(),
-                self.modes.iter().map(|m| m.order as f64).collect::<Vec<_>>(),
+                self.modes
+                    .iter()
+                    .map(|m| m.order as f64)
+                    .collect::<Vec<_>>(),
             ),
             ("hz".into(), self.modes.iter().map(|m| m.hz).collect()),
             (
@@ -951,7 +962,9 @@ pub fn couple(file: &crate::scenario::housing_coupling::CouplingFile) -> Result<
 }
 
 /// The coupled modes of a coupling file (`[modes] count`).
-pub fn couple_modes(file: &crate::scenario::housing_coupling::CouplingFile) -> Result<CoupledModes> {
+pub fn couple_modes(
+    file: &crate::scenario::housing_coupling::CouplingFile,
+) -> Result<CoupledModes> {
     let c = couple(file)?;
     coupled_modes(&c.model, &c.train, &c.reduction, file.modes.count)
 }

@@ -651,7 +651,11 @@ pub fn export_reduced(body: &ReducedBody, stem: &Path) -> Result<()> {
     let base = stem.to_string_lossy();
     for (suffix, matrix, what) in [
         ("Mr", &body.mass, "reduced mass M_r [kg, kg·m, kg·m²]"),
-        ("Kr", &body.stiffness, "reduced stiffness K_r [N/m, N, N·m/rad]"),
+        (
+            "Kr",
+            &body.stiffness,
+            "reduced stiffness K_r [N/m, N, N·m/rad]",
+        ),
     ] {
         let r = body.size;
         let mut s = String::with_capacity(24 * r * r + 256);

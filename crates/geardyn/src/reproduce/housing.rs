@@ -8,7 +8,9 @@
 //! (`scenarios/housing-tet10.toml`), coarse enough to run in well under a minute
 //! in release.
 use super::sig3;
-use crate::fem::couple::{couple, coupled_modes, coupled_transient, CoupledModes, CoupledTransient};
+use crate::fem::couple::{
+    couple, coupled_modes, coupled_transient, CoupledModes, CoupledTransient,
+};
 use crate::fem::{HousingModes, ModeKind};
 use crate::integrate::Monitor;
 use crate::model::planetary::analysis::ChannelStats;
@@ -156,7 +158,10 @@ pub fn housing(monitor: &dyn Monitor) -> Result<HousingRows> {
             .map(|(j, (f, _))| format!("{f:.0} Hz (elastic mode {})", j + 1))
             .collect();
         cmp.push(Comparison::text(
-            format!("mode type \"axial {kind}\" (Table 1, §4.4.2)", kind = kind.trim_start_matches("axial ")),
+            format!(
+                "mode type \"axial {kind}\" (Table 1, §4.4.2)",
+                kind = kind.trim_start_matches("axial ")
+            ),
             format!(
                 "modes {} at {} Hz (test)",
                 seed_orders
@@ -167,7 +172,10 @@ pub fn housing(monitor: &dyn Monitor) -> Result<HousingRows> {
                 seed_hz.join(", ")
             ),
             if ours.is_empty() {
-                format!("not found among the lowest {} elastic modes (≤ {top:.0} Hz)", elastic.len())
+                format!(
+                    "not found among the lowest {} elastic modes (≤ {top:.0} Hz)",
+                    elastic.len()
+                )
             } else {
                 ours.join(", ")
             },
@@ -177,7 +185,12 @@ pub fn housing(monitor: &dyn Monitor) -> Result<HousingRows> {
     // The reducer in its housing on the bench.
     let cf = coupling_file();
     let coupled = couple(&cf)?;
-    let cmodes = coupled_modes(&coupled.model, &coupled.train, &coupled.reduction, cf.modes.count)?;
+    let cmodes = coupled_modes(
+        &coupled.model,
+        &coupled.train,
+        &coupled.reduction,
+        cf.modes.count,
+    )?;
     let first_housing = cmodes.modes.iter().find(|m| m.kind == "housing");
     cmp.push(Comparison::text(
         "coupled reducer + housing on the bench: lowest modes",

@@ -341,14 +341,20 @@ mod tests {
         let text = COUPLED_TOML.replacen("member = \"s1_ring\"", "member = \"s1_rim\"", 1);
         let c = CouplingFile::parse(&text, "c.toml", Path::new(".")).unwrap();
         let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("c.toml") && e.contains("connection[0].member"), "{e}");
+        assert!(
+            e.contains("c.toml") && e.contains("connection[0].member"),
+            "{e}"
+        );
         let text = COUPLED_TOML.replace(
             "housing_damping_ratio = 0.02",
             "housing_damping_ratio = 1.5",
         );
         let c = CouplingFile::parse(&text, "c.toml", Path::new(".")).unwrap();
         let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("housing_damping_ratio") && e.contains("[0, 1)"), "{e}");
+        assert!(
+            e.contains("housing_damping_ratio") && e.contains("[0, 1)"),
+            "{e}"
+        );
         let text = COUPLED_TOML.replacen("radial_stiffness = 1.0e9", "radial_stiffness = -1.0", 1);
         let c = CouplingFile::parse(&text, "c.toml", Path::new(".")).unwrap();
         let e = c.validate().unwrap_err().to_string();
@@ -367,6 +373,9 @@ mod tests {
         let text = COUPLED_TOML.replace("scenarios/reducer.toml", "nowhere/reducer.toml");
         let c = CouplingFile::parse(&text, "c.toml", Path::new(".")).unwrap();
         let e = c.planetary_file().unwrap_err().to_string();
-        assert!(e.contains("planetary = \"nowhere/reducer.toml\": no such file"), "{e}");
+        assert!(
+            e.contains("planetary = \"nowhere/reducer.toml\": no such file"),
+            "{e}"
+        );
     }
 }

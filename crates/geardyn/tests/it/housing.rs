@@ -24,7 +24,12 @@ fn scaled(r: &HousingReduction, s: f64) -> HousingReduction {
     r
 }
 
-fn connection(member: &str, seat: &str, radial: Option<(f64, f64)>, torsion: Option<f64>) -> Connection {
+fn connection(
+    member: &str,
+    seat: &str,
+    radial: Option<(f64, f64)>,
+    torsion: Option<f64>,
+) -> Connection {
     Connection {
         member: member.into(),
         seat: seat.into(),
@@ -36,7 +41,6 @@ fn connection(member: &str, seat: &str, radial: Option<(f64, f64)>, torsion: Opt
         torsional_damping: 0.0,
     }
 }
-
 
 /// Compliance of the reduced housing at two of its coordinates: `[K_r⁻¹]_{ab}`
 /// (statics of a Craig–Bampton body are those of the full FE model at its masters).
@@ -90,9 +94,20 @@ fn static_deflection_is_the_sum_of_the_parts_springs_in_series() {
     for (case, (mount, housing)) in [(1.0, 1.0), (1e3, 1e-3), (1e-3, 1e3)].iter().enumerate() {
         // case 1: stiff gear side, soft housing; case 2: soft mount, stiff housing.
         let red = scaled(&c.reduction, *housing);
-        let k_theta: Vec<f64> = p.stages.iter().map(|s| s.ring.torsional_stiffness * mount).collect();
+        let k_theta: Vec<f64> = p
+            .stages
+            .iter()
+            .map(|s| s.ring.torsional_stiffness * mount)
+            .collect();
         let conns: Vec<Connection> = (0..2)
-            .map(|j| connection(&format!("s{}_ring", j + 1), seats[j], None, Some(k_theta[j])))
+            .map(|j| {
+                connection(
+                    &format!("s{}_ring", j + 1),
+                    seats[j],
+                    None,
+                    Some(k_theta[j]),
+                )
+            })
             .collect();
         let m = CoupledModel::new(train, &red, &conns, 0.0).unwrap();
         let qc = m.static_equilibrium().unwrap();
@@ -127,8 +142,16 @@ fn static_deflection_is_the_sum_of_the_parts_springs_in_series() {
         let checks = [
             ("ring 1", theta(&qc, 0, Ring), theta(&qp, 0, Ring) + th[0]),
             ("ring 2", theta(&qc, 1, Ring), theta(&qp, 1, Ring) + th[1]),
-            ("carrier 1", theta(&qc, 0, Carrier), theta(&qp, 0, Carrier) + dc1),
-            ("carrier 2 (output)", theta(&qc, 1, Carrier), theta(&qp, 1, Carrier) + dc2),
+            (
+                "carrier 1",
+                theta(&qc, 0, Carrier),
+                theta(&qp, 0, Carrier) + dc1,
+            ),
+            (
+                "carrier 2 (output)",
+                theta(&qc, 1, Carrier),
+                theta(&qp, 1, Carrier) + dc2,
+            ),
         ];
         for (what, got, closed) in checks {
             assert!(
@@ -186,7 +209,11 @@ fn coupled_modes_approach_the_planetary_model_as_the_housing_stiffens() {
         );
         errors.push(worst);
     }
-    assert!(errors[0] > 1e-3, "the housing matters at s = 1: {:.2e}", errors[0]);
+    assert!(
+        errors[0] > 1e-3,
+        "the housing matters at s = 1: {:.2e}",
+        errors[0]
+    );
     assert!(errors[2] < 1e-4, "s = 1e4: {:.2e}", errors[2]);
     let rate = errors[1] / errors[2];
     assert!(
@@ -223,7 +250,11 @@ fn coupled_modes_approach_the_housings_own_modes_as_the_coupling_softens() {
             .filter(|m| m.housing_kinetic > 0.5)
             .map(|m| m.hz)
             .collect();
-        assert_eq!(housing.len(), r, "ε = {eps:e}: one coupled mode per housing mode");
+        assert_eq!(
+            housing.len(),
+            r,
+            "ε = {eps:e}: one coupled mode per housing mode"
+        );
         let worst = housing
             .iter()
             .zip(own)
@@ -456,7 +487,10 @@ fn coupling_errors_name_the_file_and_field() {
     );
     let f = CouplingFile::parse(&text, "c.toml", &base).unwrap();
     let e = couple(&f).unwrap_err().to_string();
-    assert!(e.contains("connection[2].member") && e.contains("2 stage"), "{e}");
+    assert!(
+        e.contains("connection[2].member") && e.contains("2 stage"),
+        "{e}"
+    );
     let text = geardyn::scenario::housing_coupling::COUPLED_TOML.replacen(
         "master_mm = [95.0, 0.0, 0.0]",
         "master_mm = [95.0, 0.0, 30.0]",
@@ -464,5 +498,8 @@ fn coupling_errors_name_the_file_and_field() {
     );
     let f = CouplingFile::parse(&text, "c.toml", &base).unwrap();
     let e = couple(&f).unwrap_err().to_string();
-    assert!(e.contains("c.toml") && e.contains("off the housing axis"), "{e}");
+    assert!(
+        e.contains("c.toml") && e.contains("off the housing axis"),
+        "{e}"
+    );
 }

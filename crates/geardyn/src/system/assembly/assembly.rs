@@ -1,10 +1,10 @@
 //! The builder and the assembled model.
 use super::body::{Axis, Body, Constraint};
-use super::flexible::{CoordinateOwner, FlexibleBody, FlexibleId, FlexibleRecord};
 use super::context::{
     Context, Coordinates, EvalMode, Forces, Jacobian, PhaseSource, PhaseValue, ReferenceState,
     TangentRule,
 };
+use super::flexible::{CoordinateOwner, FlexibleBody, FlexibleId, FlexibleRecord};
 use super::force_element::{ForceElement, LinearStamp};
 use super::frame::RotatingFrame;
 use super::handles::{BodyDofs, BodyId, DofId, ElementId, OutputId, PhaseId};
@@ -436,8 +436,12 @@ impl AssemblyBuilder {
             let r = f.body.size();
             for j in 0..r {
                 for i in 0..r {
-                    stamp.k.add(f.offset + i, f.offset + j, f.body.stiffness[(i, j)]);
-                    stamp.c.add(f.offset + i, f.offset + j, f.body.damping[(i, j)]);
+                    stamp
+                        .k
+                        .add(f.offset + i, f.offset + j, f.body.stiffness[(i, j)]);
+                    stamp
+                        .c
+                        .add(f.offset + i, f.offset + j, f.body.damping[(i, j)]);
                 }
             }
         }
@@ -617,9 +621,7 @@ impl Assembly {
 
     /// True when a flexible body makes `M` non-diagonal.
     pub fn has_full_mass(&self) -> bool {
-        self.flexible
-            .iter()
-            .any(|f| !f.body.mass.is_diagonal())
+        self.flexible.iter().any(|f| !f.body.mass.is_diagonal())
     }
 
     /// The flexible bodies with the offsets of their coordinates.

@@ -196,7 +196,8 @@ mod tests {
         assert_eq!(a.coordinate_owner(1), CoordinateOwner::Flexible(id, 1));
         let lin = a.linearise_at(&crate::system::assembly::OperatingPoint::Reference { t: 0.0 });
         let lin = lin.unwrap().linearisation;
-        let modes = crate::modal::generalized_eigen(&lin.mass.data, &lin.stiffness.data, 2).unwrap();
+        let modes =
+            crate::modal::generalized_eigen(&lin.mass.data, &lin.stiffness.data, 2).unwrap();
         let w = (12.0 * k / m).sqrt();
         assert_eq!(modes.frequencies_hz[0], 0.0);
         assert!((modes.frequencies_hz[1] * std::f64::consts::TAU - w).abs() < 1e-12 * w);
@@ -218,7 +219,10 @@ mod tests {
         for (k, &t) in rec.times.iter().enumerate() {
             let exact = amp * (w * t).cos();
             let got = rec.values[k * rec.names.len()];
-            assert!((got - exact).abs() < 1e-8 * amp, "t = {t}: {got} vs {exact}");
+            assert!(
+                (got - exact).abs() < 1e-8 * amp,
+                "t = {t}: {got} vs {exact}"
+            );
         }
     }
 
@@ -229,39 +233,58 @@ mod tests {
         let (m, k, mr, ks, kg) = (3.0, 4.0e6, 2.0, 1.0e6, 5.0e5);
         let mut b = AssemblyBuilder::new();
         let r = b
-            .add_body(Body::new("mass", crate::system::assembly::DofSet::of(&[Axis::X])).with_mass(mr))
+            .add_body(
+                Body::new("mass", crate::system::assembly::DofSet::of(&[Axis::X])).with_mass(mr),
+            )
             .unwrap();
         let x = b.dof(r, Axis::X).unwrap();
         let id = b.add_flexible_body(bar("bar", m, k)).unwrap();
         let d = b.flexible_dofs(id).unwrap();
-        b.add_element("link", LinearSpring::new(Coupling::new(&[(x, 1.0), (d[1], -1.0)]).unwrap(), ks, 0.0).unwrap())
-            .unwrap();
-        b.add_element("ground", LinearSpring::new(Coupling::new(&[(d[0], 1.0)]).unwrap(), kg, 0.0).unwrap())
-            .unwrap();
+        b.add_element(
+            "link",
+            LinearSpring::new(Coupling::new(&[(x, 1.0), (d[1], -1.0)]).unwrap(), ks, 0.0).unwrap(),
+        )
+        .unwrap();
+        b.add_element(
+            "ground",
+            LinearSpring::new(Coupling::new(&[(d[0], 1.0)]).unwrap(), kg, 0.0).unwrap(),
+        )
+        .unwrap();
         let a = b.build().unwrap();
         let l = a.linearise();
-        let k_hand = [
-            [ks, 0.0, -ks],
-            [0.0, k + kg, -k],
-            [-ks, -k, k + ks],
+        let k_hand = [[ks, 0.0, -ks], [0.0, k + kg, -k], [-ks, -k, k + ks]];
+        let m_hand = [
+            [mr, 0.0, 0.0],
+            [0.0, m / 3.0, m / 6.0],
+            [0.0, m / 6.0, m / 3.0],
         ];
-        let m_hand = [[mr, 0.0, 0.0], [0.0, m / 3.0, m / 6.0], [0.0, m / 6.0, m / 3.0]];
         for i in 0..3 {
             for j in 0..3 {
-                assert!((l.stiffness[(i, j)] - k_hand[i][j]).abs() < 1e-9 * k, "K[{i},{j}]");
+                assert!(
+                    (l.stiffness[(i, j)] - k_hand[i][j]).abs() < 1e-9 * k,
+                    "K[{i},{j}]"
+                );
                 assert_eq!(l.mass[(i, j)], m_hand[i][j], "M[{i},{j}]");
             }
         }
         // Validation: asymmetric, indefinite, duplicate names, name clash with a body.
         let mut bad = bar("b", m, k);
         bad.mass[(0, 1)] *= 1.1;
-        assert!(bad.validate().unwrap_err().to_string().contains("asymmetry"));
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("asymmetry"));
         let mut bad = bar("b", m, k);
         bad.mass[(0, 0)] = -1.0;
         assert!(bad.validate().is_err());
         let mut bad = bar("b", m, k);
         bad.coordinates[1] = "u0".into();
-        assert!(bad.validate().unwrap_err().to_string().contains("used twice"));
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("used twice"));
         let mut b = AssemblyBuilder::new();
         b.add_body(Body::planar("bar", 1.0, 1.0)).unwrap();
         assert!(b.add_flexible_body(bar("bar", m, k)).is_err());
@@ -295,12 +318,21 @@ mod tests {
         let h = b.add_body(Body::planar("hub", 3.0, 0.02)).unwrap();
         b.add_phase(PhaseSource::nominal(0.5, 0.1)).unwrap();
         let (gx, hx) = (b.dof(g, Axis::X).unwrap(), b.dof(h, Axis::X).unwrap());
-        b.add_element("s1", LinearSpring::new(Coupling::new(&[(gx, 1.0)]).unwrap(), 1e5, 3.0).unwrap())
-            .unwrap();
-        b.add_element("s2", LinearSpring::new(Coupling::new(&[(gx, 1.0), (hx, -1.0)]).unwrap(), 2e5, 0.0).unwrap())
-            .unwrap();
-        b.add_element("load", AppliedLoad::new(hx, TimeLaw::Constant(5.0)).unwrap())
-            .unwrap();
+        b.add_element(
+            "s1",
+            LinearSpring::new(Coupling::new(&[(gx, 1.0)]).unwrap(), 1e5, 3.0).unwrap(),
+        )
+        .unwrap();
+        b.add_element(
+            "s2",
+            LinearSpring::new(Coupling::new(&[(gx, 1.0), (hx, -1.0)]).unwrap(), 2e5, 0.0).unwrap(),
+        )
+        .unwrap();
+        b.add_element(
+            "load",
+            AppliedLoad::new(hx, TimeLaw::Constant(5.0)).unwrap(),
+        )
+        .unwrap();
         let s2 = b.element_id("s2").unwrap();
         let spec = b.element_output(s2, "force").unwrap();
         b.add_output("f2", spec).unwrap();
@@ -320,8 +352,10 @@ mod tests {
         again.force(0.3, &q, &v, &mut f2);
         assert_eq!(f1, f2);
         assert_eq!(a.frame_speed(0.3), again.frame_speed(0.3));
-        assert_eq!(a.outputs_with(crate::system::assembly::EvalMode::Actual, 0.3, &q, &v),
-            again.outputs_with(crate::system::assembly::EvalMode::Actual, 0.3, &q, &v));
+        assert_eq!(
+            a.outputs_with(crate::system::assembly::EvalMode::Actual, 0.3, &q, &v),
+            again.outputs_with(crate::system::assembly::EvalMode::Actual, 0.3, &q, &v)
+        );
         // Removing s1 moves s2 up; the output of s2 follows it.
         let mut b = a.clone().into_builder();
         assert!(b.remove_element("s1").is_ok());
