@@ -105,7 +105,7 @@ fn modes_and_reduce_write_their_files_and_the_reduction_bounds_the_modes_from_ab
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary, v);
-    // modes.csv: one row per mode, the frequencies as in the JSON (full precision).
+    // modes.csv: one row per mode, the frequencies as in the JSON.
     let csv = std::fs::read_to_string(out.join("modes.csv")).unwrap();
     let mut lines = csv.lines();
     assert!(lines
@@ -115,7 +115,11 @@ fn modes_and_reduce_write_their_files_and_the_reduction_bounds_the_modes_from_ab
     let csv_hz: Vec<f64> = lines
         .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
         .collect();
-    assert_eq!(csv_hz, hz);
+    // (serde_json's default float parser may miss the last bit: 1e-14 relative)
+    assert_eq!(csv_hz.len(), hz.len());
+    for (c, j) in csv_hz.iter().zip(&hz) {
+        assert!((c - j).abs() <= 1e-14 * j.abs(), "{c} vs {j}");
+    }
     // modes.vtu: one point-data vector per mode over the mesh nodes.
     let vtu = std::fs::read_to_string(out.join("modes.vtu")).unwrap();
     assert_eq!(vtu.matches("NumberOfComponents=\"3\"").count() - 1, 10);
