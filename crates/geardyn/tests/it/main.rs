@@ -5,6 +5,8 @@ mod apvsa;
 mod assembly;
 mod determinism;
 mod fem;
+mod field_matrix;
+mod fuzz;
 mod housing;
 mod mesh_stiffness;
 mod nonlinear;
