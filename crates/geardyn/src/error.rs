@@ -305,7 +305,12 @@ mod tests {
     #[test]
     fn model_fields_are_renamed_to_the_files_fields_in_the_files_unit() {
         const F: [FileField; 3] = [
-            FileField::scaled("stages[*].sun_mesh.half_backlash", "stage[*].sun_mesh.backlash_um", 1e6, "µm"),
+            FileField::scaled(
+                "stages[*].sun_mesh.half_backlash",
+                "stage[*].sun_mesh.backlash_um",
+                1e6,
+                "µm",
+            ),
             FileField::si("sun_inertia", "gears.sun_inertia", "kg·m²"),
             FileField::prefix("stages[*].", "stage[*]."),
         ];
@@ -315,9 +320,15 @@ mod tests {
             "stage[1].sun_mesh.backlash_um = -1 µm is out of range: must be >= 0"
         );
         let e = Error::out_of_range("sun_inertia", -1.0, "kg·m²", "> 0").context("model");
-        assert!(e.as_in_file(&F).to_string().contains("gears.sun_inertia = -1 kg·m²"));
+        assert!(e
+            .as_in_file(&F)
+            .to_string()
+            .contains("gears.sun_inertia = -1 kg·m²"));
         let e = Error::out_of_range("stages[0].planets", 0.0, "", ">= 1");
-        assert!(e.as_in_file(&F).to_string().starts_with("stage[0].planets = 0"));
+        assert!(e
+            .as_in_file(&F)
+            .to_string()
+            .starts_with("stage[0].planets = 0"));
         // No match: unchanged.
         let e = Error::out_of_range("speed", 1.0, "rad/s", "> 2");
         assert!(e.as_in_file(&F).to_string().starts_with("speed = 1 rad/s"));
