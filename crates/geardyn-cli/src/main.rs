@@ -55,6 +55,9 @@ enum Command {
     /// Any gear-driven mechanism from a file of bodies, elements, loads and outputs (docs/mechanisms.md).
     #[command(subcommand)]
     Mechanism(cmd::mechanism::Command),
+    /// Finite-element housings: modes, Craig–Bampton reduction, and the reducer coupled to its housing (seed 001, docs/models/housing.md).
+    #[command(subcommand)]
+    Housing(cmd::housing::Command),
     /// Time-varying mesh stiffness [N/m] of an involute spur pair (external or internal) against mesh position by the potential energy method, and the Hertzian thread stiffness [N/m] (seed 002 §4).
     MeshStiffness(cmd::roller_screw::MeshStiffnessArgs),
     /// Amplitude spectrum (in the column's unit, and dB), peaks [Hz], mesh orders and condition-monitoring features of a CSV column (any measured or simulated signal; no seed figure).
@@ -87,6 +90,8 @@ enum ExampleModel {
     MechanismGearbox,
     MechanismRackPinion,
     MechanismPlanetary,
+    Housing,
+    HousingCoupled,
     Study,
 }
 
@@ -101,6 +106,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 ExampleModel::MechanismGearbox => cmd::mechanism::EXAMPLES[0].1,
                 ExampleModel::MechanismRackPinion => cmd::mechanism::EXAMPLES[1].1,
                 ExampleModel::MechanismPlanetary => cmd::mechanism::EXAMPLES[2].1,
+                ExampleModel::Housing => cmd::housing::EXAMPLE_TOML,
+                ExampleModel::HousingCoupled => cmd::housing::COUPLED_EXAMPLE_TOML,
                 ExampleModel::Study => cmd::study::EXAMPLE_TOML,
             };
             print!("{text}");
@@ -112,6 +119,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::ModesCompare(a) => cmd::planetary::run_modes_compare(a),
         Command::RollerScrew(c) => cmd::roller_screw::run(c),
         Command::Mechanism(c) => cmd::mechanism::run(c),
+        Command::Housing(c) => cmd::housing::run(c),
         Command::MeshStiffness(a) => cmd::roller_screw::run_mesh_stiffness(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Reproduce { target, out } => report::run(target, &out),

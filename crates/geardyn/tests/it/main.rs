@@ -7,6 +7,7 @@ mod determinism;
 mod fem;
 mod field_matrix;
 mod fuzz;
+mod housing;
 mod mesh_stiffness;
 mod nonlinear;
 mod planetary;
