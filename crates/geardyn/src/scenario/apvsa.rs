@@ -8,7 +8,7 @@ use crate::model::apvsa::analysis::{
     DynamicStiffness, ImpactTest, NonlinearEffects, StiffnessSweep,
 };
 use crate::model::apvsa::identification::{FilterSettings, IdentificationExperiment};
-use crate::model::apvsa::ApvsaParams;
+use crate::model::apvsa::{ApvsaParams, MeshStiffnessUnit, RingMeshSign};
 use crate::Result;
 
 /// The default scenario: Table 2 of seed 000 plus the documented choices.
@@ -71,15 +71,65 @@ pub struct Gears {
     pub ring_radius_mm: f64,
 }
 
+/// The unit Table 2's mesh stiffnesses are read in (`[mesh] stiffness_unit`;
+/// see [`MeshStiffnessUnit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StiffnessUnitFile {
+    /// N/m as printed.
+    NPerM,
+    /// N/mm (a kN/m ↔ kN/mm misprint; the default).
+    #[default]
+    NPerMm,
+    /// Table A1's N·m/°, at the central gear's radius (r_ty, r_nn).
+    NmPerDeg,
+}
+
+impl From<StiffnessUnitFile> for MeshStiffnessUnit {
+    fn from(u: StiffnessUnitFile) -> Self {
+        match u {
+            StiffnessUnitFile::NPerM => MeshStiffnessUnit::NewtonPerMetre,
+            StiffnessUnitFile::NPerMm => MeshStiffnessUnit::NewtonPerMillimetre,
+            StiffnessUnitFile::NmPerDeg => MeshStiffnessUnit::NewtonMetrePerDegree,
+        }
+    }
+}
+
+/// The ring-mesh sign (`[mesh] ring_mesh_sign`; see [`RingMeshSign`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RingMeshSignFile {
+    /// Sun and ring turn opposite ways (Willis; default).
+    #[default]
+    Willis,
+    /// Sun and ring turn the same way (the first reconstruction of Eq. 3).
+    AsPrinted,
+}
+
+impl From<RingMeshSignFile> for RingMeshSign {
+    fn from(s: RingMeshSignFile) -> Self {
+        match s {
+            RingMeshSignFile::Willis => RingMeshSign::Willis,
+            RingMeshSignFile::AsPrinted => RingMeshSign::AsPrinted,
+        }
+    }
+}
+
 /// `[mesh]` (Table 2).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct Mesh {
-    /// [N/m]
+    /// Table 2's number for `K_tyxx`, in `stiffness_unit`.
     pub sun_stiffness: f64,
-    /// [N/m]
+    /// Table 2's number for `K_nnxx`, in `stiffness_unit`.
     pub ring_stiffness: f64,
+    /// `"n-per-mm"` (default), `"n-per-m"` (as printed) or `"nm-per-deg"` (Table A1).
+    #[serde(default)]
+    pub stiffness_unit: StiffnessUnitFile,
+    /// `"willis"` (default) or `"as-printed"`.
+    #[serde(default)]
+    pub ring_mesh_sign: RingMeshSignFile,
     /// [-]
     pub stiffness_variation: f64,
     /// [N·s/m]
@@ -269,8 +319,11 @@ impl ApvsaScenario {
             sun_teeth: g.sun_teeth,
             ring_teeth: g.ring_teeth,
             planet_teeth: g.planet_teeth,
-            sun_mesh_stiffness: m.sun_stiffness,
-            ring_mesh_stiffness: m.ring_stiffness,
+            sun_mesh_stiffness: MeshStiffnessUnit::from(m.stiffness_unit)
+                .to_si(m.sun_stiffness, g.sun_radius_mm * MM),
+            ring_mesh_stiffness: MeshStiffnessUnit::from(m.stiffness_unit)
+                .to_si(m.ring_stiffness, g.ring_radius_mm * MM),
+            ring_mesh_sign: m.ring_mesh_sign.into(),
             mesh_stiffness_variation: m.stiffness_variation,
             sun_mesh_damping: m.sun_damping,
             ring_mesh_damping: m.ring_damping,

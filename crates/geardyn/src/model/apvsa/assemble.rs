@@ -5,7 +5,8 @@
 //! phases   ψ_t = z_ty θ_m (every sun mesh),  ψ_n = z_nn θ_nn (every ring mesh)   state-dependent
 //! drive    SpeedDrive: k_d (θ_ref(t) − θ_m) + c_d (θ̇_ref − θ̇_m) + T_ff(t)          (Eq. 8 input)
 //! spring   TorsionalShaft sun–ring, 2 k r_m l_s and B_k r_m l_s                     (Eq. 1)
-//! meshes   GearMesh δ = r θ_gear − r_xx θ_xi − A sin ψ,  K (1 + κ cos ψ), dead zone, switch (Eqs. 3–12)
+//! meshes   GearMesh δ = r θ_gear ∓ r_xx θ_xi − A sin ψ,  K (1 + κ cos ψ), dead zone, switch (Eqs. 3–12)
+//!          (sun: −; ring: + with the Willis sign, − as first printed: RingMeshSign)
 //! levers   Lever planet–housing, arms H/2 and ℓ − H/2 of the slider H(t)           (Eqs. 15–20)
 //! housing  TorsionalShaft to ground (K_wk, C_wk); loads T_ext(t), the half-sine pulse, −m g a cos θ_wk
 //! ```
@@ -164,7 +165,10 @@ pub fn assemble(model: &Apvsa) -> Result<Assembly> {
         b.add_element(
             &format!("ring_mesh_{tag}"),
             GearMesh::from_coupling(
-                Coupling::new(&[(tr, p.ring_radius), (tx, -p.planet_radius)])?,
+                Coupling::new(&[
+                    (tr, p.ring_radius),
+                    (tx, p.ring_mesh_sign.planet_coefficient() * p.planet_radius),
+                ])?,
                 law(
                     p.ring_mesh_stiffness,
                     p.ring_mesh_damping,
@@ -221,7 +225,11 @@ mod tests {
     }
 
     fn random_model(rng: &mut ChaCha8Rng) -> Apvsa {
-        let mut p = ApvsaParams::table2();
+        let mut p = if rng.next_u64() % 2 == 0 {
+            ApvsaParams::table2()
+        } else {
+            ApvsaParams::table2_as_printed()
+        };
         p.planets = 1 + (rng.next_u64() % 4) as usize;
         p.mesh_stiffness_variation = uniform(rng, 0.0, 0.3);
         p.sun_backlash = uniform(rng, 0.0, 5e-6);
@@ -307,7 +315,9 @@ mod tests {
         // tangent (chain rule through the phase) against central differences,
         // with the meshes loaded (no gap, dead zone off) so no kink is crossed.
         let mut rng = ChaCha8Rng::seed_from_u64(12);
-        let mut p = ApvsaParams::table2();
+        // Table 2 in N/m: with N/mm meshes the difference quotients' round-off
+        // (|F|/h ≈ 1e5 N·m per unit q) exceeds the 1e-7 tolerance.
+        let mut p = ApvsaParams::table2_in(crate::model::apvsa::MeshStiffnessUnit::NewtonPerMetre);
         p.mesh_stiffness_variation = 0.25;
         p.backlash_dead_zone = false;
         p.switching_damping = false;

@@ -4,14 +4,16 @@
 //! an unscented or a cubature Kalman filter from [`crate::identify`]:
 //!
 //! ```text
-//! internal gear / planet (Eqs. 27–38), x = [θ_nn, θ̇_nn, α_1 … α_5], u = [θ_xx, θ̇_xx, T_s], z = [θ_nn, θ̇_nn]
-//!   θ̈_nn = −α_1 θ_nn − α_2 θ̇_nn + α_3 θ_xx + α_4 θ̇_xx + α_5 T_s
+//! internal gear / planet (Eqs. 27–38), x = [θ_nn, θ̇_nn, α_1 … α_5], u = [−s θ_xx, −s θ̇_xx, T_s], z = [θ_nn, θ̇_nn]
+//!   θ̈_nn = −α_1 θ_nn − α_2 θ̇_nn + α_3 (−s θ_xx) + α_4 (−s θ̇_xx) + α_5 T_s
+//!   s = +1 with the Willis ring-mesh sign (δ_n = r_nn θ_nn + r_xx θ_xx), −1 as first printed
+//!   (the printed Eq. 29's "+ α_3 θ_xx" is the s = −1 form)
 //!   α = [n_p K_nn r_nn², n_p C_nn r_nn², n_p K_nn r_nn r_xx, n_p C_nn r_nn r_xx, 1] / J_nn     (Eq. 30)
 //!   J_nn = 1/α_5, K_1 = α_1/(n_p r_nn² α_5), K_2 = α_3/(n_p r_nn r_xx α_5),
 //!                C_1 = α_2/(n_p r_nn² α_5), C_2 = α_4/(n_p r_nn r_xx α_5)                     (Eq. 31)
 //! sun / planet (Eqs. 39–49), x = [θ_xx, θ̇_xx, β_1 … β_5], u = [θ_m, θ̇_m, T], z = [θ_xx, θ̇_xx]
 //!   θ̈_xx = −β_1 θ_xx − β_2 θ̇_xx + β_3 θ_m + β_4 θ̇_m + β_5 T
-//!   T = r_xx (K̂_nn δ_n + Ĉ_nn δ̇_n) − T_hk        (ring mesh with the identified K̂_nn, Ĉ_nn; Eq. 40)
+//!   T = −s r_xx (K̂_nn δ_n + Ĉ_nn δ̇_n) − T_hk,  δ_n = r_nn θ_nn + s r_xx θ_xx   (identified K̂_nn, Ĉ_nn; Eq. 40)
 //!   β = [K_ty r_xx², C_ty r_xx², K_ty r_xx r_ty, C_ty r_xx r_ty, 1] / J_xx                     (Eq. 42)
 //!   J_xx = 1/β_5, K_1 = β_1/(r_xx² β_5), K_2 = β_3/(r_xx r_ty β_5), C_1, C_2 alike            (Eq. 43)
 //! both: s_{k+1} = s_k + h ṡ(s_k, θ_k, u_k),  θ_{k+1} = θ_k                                      (Eqs. 37–38, 49)
@@ -356,12 +358,13 @@ pub fn identify_apvsa(
             ]
         })
         .unwrap_or(nan);
-    // Stage 1: internal gear / planet.
+    // Stage 1: internal gear / planet; the planet enters with −s (Willis: −θ_xx).
+    let sr = p.ring_mesh_sign.planet_coefficient();
     let u1: Vec<[f64; 3]> = (0..n)
         .map(|k| {
             [
-                data.theta_planet[k],
-                data.omega_planet[k],
+                -sr * data.theta_planet[k],
+                -sr * data.omega_planet[k],
                 data.spring_torque[k],
             ]
         })
@@ -390,12 +393,12 @@ pub fn identify_apvsa(
     let (rn, rx) = (p.ring_radius, p.planet_radius);
     let u2: Vec<[f64; 3]> = (0..n)
         .map(|k| {
-            let d = rn * data.theta_ring[k] - rx * data.theta_planet[k];
-            let dd = rn * data.omega_ring[k] - rx * data.omega_planet[k];
+            let d = rn * data.theta_ring[k] + sr * rx * data.theta_planet[k];
+            let dd = rn * data.omega_ring[k] + sr * rx * data.omega_planet[k];
             [
                 data.theta_sun[k],
                 data.omega_sun[k],
-                rx * (kn * d + cn * dd) - data.planet_output_torque[k],
+                -sr * rx * (kn * d + cn * dd) - data.planet_output_torque[k],
             ]
         })
         .collect();

@@ -13,11 +13,12 @@
 //! ```text
 //! J_ty θ̈_m  = T_i − T_s − Σ_i r_ty F_t,i                          (Eq. 8)
 //! J_nn θ̈_nn = T_s − Σ_i r_nn F_n,i                                 (Eq. 2)
-//! J_xx θ̈_xi = r_xx F_t,i + r_xx F_n,i − a_p F_h,i                   (Eq. 15, T_hk,i = a_p F_h,i)
+//! J_xx θ̈_xi = r_xx F_t,i − s r_xx F_n,i − a_p F_h,i                 (Eq. 15, T_hk,i = a_p F_h,i)
 //! J_wk θ̈_wk = Σ_i a_o F_h,i − C_wk θ̇_wk − K_wk θ_wk + T_load(t, θ_wk) (Eq. 20)
 //! T_s   = 2 k r_m l_s (θ_m − θ_nn) + B_k r_m l_s (θ̇_m − θ̇_nn)        (Eq. 1)
 //! F_t,i = K_ty(ψ_t) f(δ_t,i, b_xt) + f_2 C_ty δ̇_t,i,  δ_t,i = r_ty θ_m − r_xx θ_xi − e_xt   (Eqs. 9–12)
-//! F_n,i = K_nn(ψ_n) f(δ_n,i, b_xn) + f_1 C_nn δ̇_n,i,  δ_n,i = r_nn θ_nn − r_xx θ_xi − e_xn  (Eqs. 3–6)
+//! F_n,i = K_nn(ψ_n) f(δ_n,i, b_xn) + f_1 C_nn δ̇_n,i,  δ_n,i = r_nn θ_nn + s r_xx θ_xi − e_xn  (Eqs. 3–6)
+//! s = +1 (Willis, default: ω_nn/ω_m = −z_ty/z_nn with the carrier grounded), −1 as first printed
 //! e_xt = e_t sin(z_ty θ_m),  e_xn = e_n sin(z_nn θ_nn);   ψ_t = z_ty θ_m, ψ_n = z_nn θ_nn
 //! K(ψ) = K (1 + κ cos ψ)                                            (time-varying mesh stiffness)
 //! F_h,i = k_hk δ_h,i + c_hk δ̇_h,i,   δ_h,i = a_p(H) θ_xi − a_o(H) θ_wk
@@ -33,7 +34,7 @@ pub mod identification;
 mod params;
 
 pub use drive::{InputDrive, Load, Sine, SliderSchedule, GRAVITY};
-pub use params::ApvsaParams;
+pub use params::{ApvsaParams, MeshStiffnessUnit, RingMeshSign, TABLE_2_MESH_STIFFNESS};
 
 use crate::element::{Backlash, SwitchingDamping};
 use crate::system::{DenseMatrix, Linearisation, StructuralSystem};
@@ -177,8 +178,8 @@ impl Apvsa {
 
     /// One planet mesh, the same law for both sides (Eqs. 3–6 and 9–12):
     /// ```text
-    /// e  = A sin(z θ_g),   δ = r_g θ_g − r_x θ_x − e,   k = k_m (1 + κ cos(z θ_g))
-    /// F  = k g(δ) + f(δ) c δ̇
+    /// e  = A sin(z θ_g),   δ = r_g θ_g + s_g r_x θ_x − e,   k = k_m (1 + κ cos(z θ_g))
+    /// F  = k g(δ) + f(δ) c δ̇          s_sun = −1, s_ring = RingMeshSign::planet_coefficient
     /// ```
     #[inline]
     fn mesh(
@@ -215,14 +216,25 @@ impl Apvsa {
         let (s, c) = (teeth * q[gear]).sin_cos();
         let e = amplitude * s;
         let de = amplitude * teeth * v[gear] * c;
-        let d = radius * q[gear] - p.planet_radius * theta_x - e;
-        let dd = radius * v[gear] - p.planet_radius * omega_x - de;
+        let sx = self.planet_coefficient(side) * p.planet_radius;
+        let d = radius * q[gear] + sx * theta_x - e;
+        let dd = radius * v[gear] + sx * omega_x - de;
         let k = stiffness * (1.0 + p.mesh_stiffness_variation * c);
         (
             d,
             dd,
             k * backlash.deflection(d) + switch.force(damping, d, dd),
         )
+    }
+
+    /// Coefficient `s_g` of `r_xx θ_x` in the mesh deflection of `side`:
+    /// −1 on the sun, [`RingMeshSign::planet_coefficient`] on the ring.
+    #[inline]
+    fn planet_coefficient(&self, side: MeshSide) -> f64 {
+        match side {
+            MeshSide::Sun => -1.0,
+            MeshSide::Ring => self.params.ring_mesh_sign.planet_coefficient(),
+        }
     }
 
     /// Slider contact force `F_h` of a planet at `(θ_x, θ̇_x)` \[N\].
@@ -254,46 +266,71 @@ impl Apvsa {
     /// Linear matrices `(K, C)` at mean mesh stiffness with flanks in contact,
     /// zero backlash and transmission error, at slider distance `h` \[m\],
     /// assembled independently of [`force`](StructuralSystem::force) from
+    /// [`linear_elements`](Self::linear_elements):
     /// ```text
     /// K = Σ_e k_e w_e w_eᵀ,  C = Σ_e c_e w_e w_eᵀ      (δ_e = w_eᵀ q for each element e)
     /// ```
     pub fn linear_matrices(&self, h: f64) -> (DenseMatrix, DenseMatrix) {
-        let p = &self.params;
         let n = self.dofs();
         let mut k = DenseMatrix::zeros(n, n);
         let mut c = DenseMatrix::zeros(n, n);
-        let mut stamp = |w: &[(usize, f64)], ke: f64, ce: f64| {
-            for &(i, wi) in w {
-                for &(j, wj) in w {
-                    k.add(i, j, ke * wi * wj);
-                    c.add(i, j, ce * wi * wj);
+        for e in self.linear_elements(h) {
+            for &(i, wi) in &e.direction {
+                for &(j, wj) in &e.direction {
+                    k.add(i, j, e.stiffness * wi * wj);
+                    c.add(i, j, e.damping * wi * wj);
                 }
             }
-        };
+        }
+        (k, c)
+    }
+
+    /// Every linear spring–damper of the model at slider distance `h` \[m\]
+    /// (mean mesh stiffness, flanks in contact): the servo, the rack spring
+    /// (Eq. 1), both meshes and the slider contact of each planet, the housing
+    /// support. Each has its deflection `δ = wᵀ q`.
+    pub fn linear_elements(&self, h: f64) -> Vec<LinearElement> {
+        let p = &self.params;
         let (ap, ao) = self.lever_arms(h);
         let hw = self.housing();
-        stamp(&[(SUN, 1.0)], p.drive_stiffness, p.drive_damping);
-        stamp(&[(SUN, 1.0), (RING, -1.0)], self.spring_k, self.spring_c);
+        let sr = p.ring_mesh_sign.planet_coefficient();
+        let mut out = vec![
+            LinearElement::new("drive", &[(SUN, 1.0)], p.drive_stiffness, p.drive_damping),
+            LinearElement::new(
+                "spring",
+                &[(SUN, 1.0), (RING, -1.0)],
+                self.spring_k,
+                self.spring_c,
+            ),
+        ];
         for i in 0..p.planets {
             let x = planet(i);
-            stamp(
+            out.push(LinearElement::new(
+                "sun_mesh",
                 &[(SUN, p.sun_radius), (x, -p.planet_radius)],
                 p.sun_mesh_stiffness,
                 p.sun_mesh_damping,
-            );
-            stamp(
-                &[(RING, p.ring_radius), (x, -p.planet_radius)],
+            ));
+            out.push(LinearElement::new(
+                "ring_mesh",
+                &[(RING, p.ring_radius), (x, sr * p.planet_radius)],
                 p.ring_mesh_stiffness,
                 p.ring_mesh_damping,
-            );
-            stamp(
+            ));
+            out.push(LinearElement::new(
+                "slider",
                 &[(x, ap), (hw, -ao)],
                 p.slider_contact_stiffness,
                 p.slider_contact_damping,
-            );
+            ));
         }
-        stamp(&[(hw, 1.0)], p.housing_stiffness, p.housing_damping);
-        (k, c)
+        out.push(LinearElement::new(
+            "housing",
+            &[(hw, 1.0)],
+            p.housing_stiffness,
+            p.housing_damping,
+        ));
+        out
     }
 
     /// Names of the outputs (see [`StructuralSystem::outputs`]).
@@ -357,6 +394,7 @@ impl StructuralSystem for Apvsa {
         let (h, _, _) = self.slider.at(t);
         let (ap, ao) = self.lever_arms(h);
         let ts = self.spring_torque(q, v);
+        let sr = p.ring_mesh_sign.planet_coefficient();
         f[SUN] = self.input_torque(t, q[SUN], v[SUN]) - ts;
         f[RING] = ts;
         f[hw] = -p.housing_damping * v[hw] - p.housing_stiffness * q[hw]
@@ -368,7 +406,7 @@ impl StructuralSystem for Apvsa {
             let fh = self.slider_force(t, q, v, q[x], v[x]);
             f[SUN] -= p.sun_radius * ft;
             f[RING] -= p.ring_radius * fn_;
-            f[x] = p.planet_radius * (ft + fn_) - ap * fh;
+            f[x] = p.planet_radius * (ft - sr * fn_) - ap * fh;
             f[hw] += ao * fh;
         }
     }
@@ -458,6 +496,37 @@ impl StructuralSystem for Apvsa {
         out[k + 7] = screw * p.screw_lead / (std::f64::consts::TAU * p.motor_torque_constant);
         k += 8;
         debug_assert_eq!(k, base);
+    }
+}
+
+/// One linear spring–damper of [`Apvsa::linear_elements`]: deflection
+/// `δ = wᵀ q`, stiffness `k` and damping `c` in the units of `δ` (N/m and
+/// N·s/m for length deflections, N·m/rad and N·m·s/rad for angles).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearElement {
+    /// `"drive"`, `"spring"`, `"sun_mesh"`, `"ring_mesh"`, `"slider"` or `"housing"`.
+    pub name: &'static str,
+    /// Sparse direction `w`: `(coordinate, coefficient)`.
+    pub direction: Vec<(usize, f64)>,
+    /// Stiffness `k`.
+    pub stiffness: f64,
+    /// Damping `c`.
+    pub damping: f64,
+}
+
+impl LinearElement {
+    fn new(name: &'static str, w: &[(usize, f64)], stiffness: f64, damping: f64) -> Self {
+        LinearElement {
+            name,
+            direction: w.to_vec(),
+            stiffness,
+            damping,
+        }
+    }
+
+    /// Deflection `δ = wᵀ q`.
+    pub fn deflection(&self, q: &[f64]) -> f64 {
+        self.direction.iter().map(|&(i, w)| w * q[i]).sum()
     }
 }
 

@@ -2,6 +2,99 @@
 use crate::check::Checker;
 use crate::Result;
 
+/// Sign of the planet term in the ring–planet mesh deflection (issue 13, item 1).
+///
+/// ```text
+/// Willis     δ_n = r_nn θ_nn + r_xx θ_xi − e_xn    sun and ring turn opposite ways about the
+///                                                   grounded carrier: ω_nn/ω_m = −z_ty/z_nn
+/// AsPrinted  δ_n = r_nn θ_nn − r_xx θ_xi − e_xn    the reconstruction of the printed Eq. 3 with
+///                                                   the sun side's sign: sun and ring turn the
+///                                                   same way (kinematically wrong)
+/// ```
+/// Planet angles `θ_xi` count positive in the sense a positive sun rotation
+/// drives them (the sun mesh reads `δ_t = r_ty θ_m − r_xx θ_xi − e_xt` either
+/// way); sun, ring and housing angles are absolute, in one common sense.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RingMeshSign {
+    /// Kinematically consistent (the default).
+    #[default]
+    Willis,
+    /// As first reconstructed from the printed Eq. 3 (kept to reproduce the earlier numbers).
+    AsPrinted,
+}
+
+impl RingMeshSign {
+    /// Coefficient `s` of `r_xx θ_xi` in `δ_n = r_nn θ_nn + s r_xx θ_xi − e_xn` [-].
+    #[inline]
+    pub fn planet_coefficient(self) -> f64 {
+        match self {
+            RingMeshSign::Willis => 1.0,
+            RingMeshSign::AsPrinted => -1.0,
+        }
+    }
+}
+
+/// How Table 2's mesh stiffnesses (printed `K_tyxx = 1.613 × 10³ kg/m`,
+/// `K_nnxx = 1.774 × 10³ N/m`) are read (issue 13, item 2). The printed number
+/// `K` becomes the line-of-action stiffness `k` [N/m]:
+/// ```text
+/// NewtonPerMetre        k = K                       as printed (N/m)
+/// NewtonPerMillimetre   k = 1000 K                  a kN/m ↔ kN/mm misprint (the default)
+/// NewtonMetrePerDegree  k = K (180/π) / r_g²        Table A1's unit N·m/°, a torsional stiffness
+///                                                   referred to the central gear's radius r_g
+///                                                   (r_ty for K_tyxx, r_nn for K_nnxx)
+/// ```
+/// Why the default is N/mm: read as N/m the meshes are the actuator's spring
+/// and their damping ratios (Table 2's C) are 0.85 and 1.23, overdamped gear
+/// meshes; as N/mm they are 0.027 and 0.039 (gear meshes: 0.02–0.1), and the
+/// designed 4 N/mm spring is the compliance (`docs/models/apvsa.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshStiffnessUnit {
+    /// N/m, as printed in Table 2.
+    NewtonPerMetre,
+    /// N/mm (the physically consistent reading; default).
+    #[default]
+    NewtonPerMillimetre,
+    /// N·m/° of Table A1 at the central gear's radius.
+    NewtonMetrePerDegree,
+}
+
+impl MeshStiffnessUnit {
+    /// Every reading, in report order.
+    pub const ALL: [MeshStiffnessUnit; 3] = [
+        MeshStiffnessUnit::NewtonPerMetre,
+        MeshStiffnessUnit::NewtonPerMillimetre,
+        MeshStiffnessUnit::NewtonMetrePerDegree,
+    ];
+
+    /// Line-of-action stiffness `k` [N/m] of a printed value `printed` in this
+    /// unit, for a mesh whose central gear has radius `gear_radius` [m].
+    pub fn to_si(self, printed: f64, gear_radius: f64) -> f64 {
+        match self {
+            MeshStiffnessUnit::NewtonPerMetre => printed,
+            MeshStiffnessUnit::NewtonPerMillimetre => 1e3 * printed,
+            MeshStiffnessUnit::NewtonMetrePerDegree => {
+                printed.to_degrees() / (gear_radius * gear_radius)
+            }
+        }
+    }
+
+    /// Short label for reports (`"N/m (as printed)"`, ...).
+    pub fn label(self) -> &'static str {
+        match self {
+            MeshStiffnessUnit::NewtonPerMetre => "Table 2 as printed (N/m)",
+            MeshStiffnessUnit::NewtonPerMillimetre => "Table 2 in N/mm",
+            MeshStiffnessUnit::NewtonMetrePerDegree => "Table A1 N·m/° at the gear radius",
+        }
+    }
+}
+
+/// Table 2's printed mesh stiffness numbers `(K_tyxx, K_nnxx)` (the unit is
+/// the reading, [`MeshStiffnessUnit`]).
+pub const TABLE_2_MESH_STIFFNESS: (f64, f64) = (1.613e3, 1.774e3);
+
 /// Physical parameters of the active–passive variable stiffness actuator, SI units.
 ///
 /// Defaults ([`ApvsaParams::table2`]) are seed 000 Table 2; the values Table 2
@@ -28,10 +121,14 @@ pub struct ApvsaParams {
     pub ring_teeth: u32,
     /// Planet teeth `z_xx` (Table 2: 28).
     pub planet_teeth: u32,
-    /// Mean sun–planet mesh stiffness `K_tyxx` [N/m] (Table 2: 1.613e3, printed "kg/m").
+    /// Mean sun–planet mesh stiffness `K_tyxx` [N/m] (Table 2: 1.613 × 10³ printed
+    /// "kg/m"; default reading N/mm, 1.613e6 N/m, see [`MeshStiffnessUnit`]).
     pub sun_mesh_stiffness: f64,
-    /// Mean ring–planet mesh stiffness `K_nnxx` [N/m] (Table 2: 1.774e3).
+    /// Mean ring–planet mesh stiffness `K_nnxx` [N/m] (Table 2: 1.774 × 10³ printed
+    /// "N/m"; default reading N/mm, 1.774e6 N/m).
     pub ring_mesh_stiffness: f64,
+    /// Sign of the planet term of the ring–planet mesh (default [`RingMeshSign::Willis`]).
+    pub ring_mesh_sign: RingMeshSign,
     /// Relative tooth-pass variation `κ` of both mesh stiffnesses,
     /// `k(ψ) = K (1 + κ cos ψ)` [-] (*chosen*: 0, Table 2 gives one value per mesh; set > 0 to switch the tooth-pass variation on).
     pub mesh_stiffness_variation: f64,
@@ -94,8 +191,59 @@ impl Default for ApvsaParams {
 }
 
 impl ApvsaParams {
-    /// Seed 000 Table 2 plus the documented choices.
+    /// Seed 000 Table 2 plus the documented choices, in the physically
+    /// consistent reading: mesh stiffnesses in N/mm, Willis ring-mesh sign.
     pub fn table2() -> Self {
+        Self::table2_in(MeshStiffnessUnit::default())
+    }
+
+    /// Table 2 with its mesh stiffnesses read in `unit` (Willis ring-mesh sign).
+    pub fn table2_in(unit: MeshStiffnessUnit) -> Self {
+        let mut p = Self::table2_printed();
+        let (kt, kn) = TABLE_2_MESH_STIFFNESS;
+        p.sun_mesh_stiffness = unit.to_si(kt, p.sun_radius);
+        p.ring_mesh_stiffness = unit.to_si(kn, p.ring_radius);
+        p
+    }
+
+    /// The reading geardyn used before issue 13: stiffnesses in N/m as printed
+    /// and the ring-mesh sign as first reconstructed ([`RingMeshSign::AsPrinted`]).
+    pub fn table2_as_printed() -> Self {
+        ApvsaParams {
+            ring_mesh_sign: RingMeshSign::AsPrinted,
+            ..Self::table2_printed()
+        }
+    }
+
+    /// Mesh damping ratios `(ζ_t, ζ_n)` of the sun and ring meshes [-]: each
+    /// mesh as a two-inertia oscillator along its line of action,
+    /// ```text
+    /// ζ = c / (2 sqrt(k m_e)),   1/m_e = r_g²/J_g + r_xx²/J_xx     (g: sun or ring)
+    /// ```
+    pub fn mesh_damping_ratios(&self) -> (f64, f64) {
+        let planet = self.planet_radius.powi(2) / self.planet_inertia;
+        let zeta = |c: f64, k: f64, r: f64, j: f64| {
+            let me = 1.0 / (r * r / j + planet);
+            c / (2.0 * (k * me).sqrt())
+        };
+        (
+            zeta(
+                self.sun_mesh_damping,
+                self.sun_mesh_stiffness,
+                self.sun_radius,
+                self.sun_inertia,
+            ),
+            zeta(
+                self.ring_mesh_damping,
+                self.ring_mesh_stiffness,
+                self.ring_radius,
+                self.ring_inertia,
+            ),
+        )
+    }
+
+    /// Table 2 with the stiffness numbers in N/m as printed, Willis sign.
+    fn table2_printed() -> Self {
         ApvsaParams {
             planets: 2,
             sun_inertia: 8.858e-4,
@@ -107,8 +255,9 @@ impl ApvsaParams {
             sun_teeth: 17,
             ring_teeth: 73,
             planet_teeth: 28,
-            sun_mesh_stiffness: 1.613e3,
-            ring_mesh_stiffness: 1.774e3,
+            sun_mesh_stiffness: TABLE_2_MESH_STIFFNESS.0,
+            ring_mesh_stiffness: TABLE_2_MESH_STIFFNESS.1,
+            ring_mesh_sign: RingMeshSign::Willis,
             mesh_stiffness_variation: 0.0,
             sun_mesh_damping: 45.0,
             ring_mesh_damping: 35.0,

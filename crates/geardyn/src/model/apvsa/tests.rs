@@ -24,6 +24,9 @@ fn static_equilibrium_under_constant_load() {
     let mut p = ApvsaParams::table2();
     p.sun_error_amplitude = 0.0;
     p.ring_error_amplitude = 0.0;
+    // The static solution is linear: no dead zone (1 µm shifts the planets by b/r_xx = 2.6e-5 rad).
+    p.sun_backlash = 0.0;
+    p.ring_backlash = 0.0;
     let (h, torque) = (0.080, -0.5);
     let model = held_with_load(p.clone(), h, torque);
     let q_static = static_state(&model, 0.0).unwrap();
@@ -243,4 +246,105 @@ fn throughput() {
         let per_step = t.elapsed().as_secs_f64() / (2.0 * data.theta_sun.len() as f64);
         eprintln!("{kind:?}: {:.3e} updates/s (both stages)", 1.0 / per_step);
     }
+}
+
+/// Issue 13 item 1, the Willis equation with the carrier grounded,
+/// `z_s ω_s + z_r ω_r = (z_s + z_r) ω_c = 0`, so `ω_nn/ω_m = −z_ty/z_nn`:
+/// the rigid-gear motion (sun 1 rad, planets `r_ty/r_xx`, ring `−z_ty/z_nn`)
+/// leaves every mesh undeflected with the Willis sign; the as-printed sign
+/// needs the ring to turn the same way as the sun.
+#[test]
+fn willis_kinematics_with_the_carrier_grounded() {
+    for (sign, ring_ratio) in [
+        (RingMeshSign::Willis, -17.0 / 73.0),
+        (RingMeshSign::AsPrinted, 17.0 / 73.0),
+    ] {
+        let mut p = ApvsaParams::table2();
+        p.ring_mesh_sign = sign;
+        p.sun_error_amplitude = 0.0;
+        p.ring_error_amplitude = 0.0;
+        let model = Apvsa::at_slider_distance(p.clone(), 0.08).unwrap();
+        let mut q = vec![0.0; model.dofs()];
+        q[SUN] = 1.0;
+        q[RING] = ring_ratio;
+        for i in 0..p.planets {
+            q[planet(i)] = p.sun_radius / p.planet_radius;
+        }
+        let v = vec![0.0; model.dofs()];
+        for i in 0..p.planets {
+            let x = planet(i);
+            let (dt, _, _) = model.sun_mesh(&q, &v, q[x], v[x]);
+            let (dn, _, _) = model.ring_mesh(&q, &v, q[x], v[x]);
+            // Table 2: r_ty/r_nn = 25.5/109.5 = 17/73 (module 3 mm), so exact to round-off.
+            assert!(dt.abs() < 1e-15 && dn.abs() < 1e-15, "{sign:?}: {dt} {dn}");
+        }
+    }
+}
+
+/// The same kinematics in a run: the servo turns the input slowly (0.2 rad at
+/// 0.5 Hz), the rack spring is made negligible (so that nothing resists the
+/// rigid-gear motion), and the ring follows `θ_nn/θ_m = −z_ty/z_nn = −17/73`
+/// (Willis, closed form) to within the mesh compliance.
+#[test]
+fn willis_kinematics_in_a_run() {
+    let mut p = ApvsaParams::table2();
+    p.spring_stiffness = 1e-3;
+    p.sun_error_amplitude = 0.0;
+    p.ring_error_amplitude = 0.0;
+    let drive = InputDrive {
+        reference: Sine {
+            amplitude: 0.2,
+            frequency_hz: 0.5,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let model = Apvsa::new(p, SliderSchedule::Constant(0.08), drive, Load::default()).unwrap();
+    let rec = run(model, 0.6, &RK4, 1e-2).unwrap();
+    let (sun, ring) = (col(&rec, "theta_sun"), col(&rec, "theta_ring"));
+    let k = rec.len() - 1;
+    assert!(sun[k].abs() > 0.1, "the input turned: {}", sun[k]);
+    let ratio = ring[k] / sun[k];
+    assert!(
+        (ratio + 17.0 / 73.0).abs() < 1e-3 * 17.0 / 73.0,
+        "ring/sun {ratio} vs −17/73"
+    );
+}
+
+/// The torque-input stiffness in the rigid-mesh limit (meshes and sliders at
+/// 1e10 N/m: their compliance changes K by k_s/(k r²) ≈ 1e-6), closed form from the spring energy `½ k_s (θ_m − θ_nn)²` with the
+/// rigid kinematics `θ_wk = G θ_m`, `θ_nn = −s (r_ty/r_nn) θ_m`:
+/// ```text
+/// K_free = k_s (1 + s r_ty/r_nn)² / G²,   s = +1 (Willis), −1 (as printed)
+/// ```
+/// so the as-printed sign underestimates it by `((1 + ρ)/(1 − ρ))² = 2.58` (ρ = 17/73),
+/// the 2.6× of issue 13 item 1, and the spring deflection by `(1 + ρ)/(1 − ρ) = 1.61`.
+#[test]
+fn torque_input_stiffness_closed_form_and_the_sign_error() {
+    let h = 0.11;
+    let mut k = [0.0; 2];
+    for (j, sign) in [RingMeshSign::Willis, RingMeshSign::AsPrinted]
+        .into_iter()
+        .enumerate()
+    {
+        let mut p = ApvsaParams::table2();
+        p.ring_mesh_sign = sign;
+        p.sun_mesh_stiffness = 1e10;
+        p.ring_mesh_stiffness = 1e10;
+        p.slider_contact_stiffness = 1e10;
+        let model = Apvsa::at_slider_distance(p.clone(), h).unwrap();
+        let g = model.kinematic_ratio(h);
+        let rho = p.sun_radius / p.ring_radius;
+        let s = sign.planet_coefficient();
+        let closed = p.spring_torsional_stiffness() * (1.0 + s * rho).powi(2) / (g * g);
+        let (_, free) = static_stiffness(&p, h).unwrap();
+        assert!(
+            (free - closed).abs() < 1e-5 * closed,
+            "{sign:?}: {free} vs {closed}"
+        );
+        k[j] = free;
+    }
+    let rho: f64 = 17.0 / 73.0;
+    let expected = ((1.0 + rho) / (1.0 - rho)).powi(2);
+    assert!((k[0] / k[1] - expected).abs() < 2e-5 * expected);
 }
