@@ -17,6 +17,7 @@ mod common;
 mod output;
 mod plot;
 mod report;
+mod stage;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -65,6 +66,9 @@ enum Command {
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         out: PathBuf,
     },
+    /// Parameter studies over any analysis: runs in parallel, shards, resume, a Parquet/CSV table (docs/studies.md).
+    #[command(subcommand)]
+    Study(cmd::study::Command),
     /// Throughput benchmarks of the integrators and models.
     Bench {
         /// Print one JSON document.
@@ -82,6 +86,7 @@ enum ExampleModel {
     MechanismGearbox,
     MechanismRackPinion,
     MechanismPlanetary,
+    Study,
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -95,6 +100,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 ExampleModel::MechanismGearbox => cmd::mechanism::EXAMPLES[0].1,
                 ExampleModel::MechanismRackPinion => cmd::mechanism::EXAMPLES[1].1,
                 ExampleModel::MechanismPlanetary => cmd::mechanism::EXAMPLES[2].1,
+                ExampleModel::Study => cmd::study::EXAMPLE_TOML,
             };
             print!("{text}");
             Ok(())
@@ -108,13 +114,19 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::MeshStiffness(a) => cmd::roller_screw::run_mesh_stiffness(a),
         Command::Spectrum(a) => cmd::spectrum::run(a),
         Command::Reproduce { target, out } => report::run(target, &out),
+        Command::Study(c) => cmd::study::run(c),
         Command::Bench { json } => bench::run(json),
     }
 }
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
+    stage::install_signal_handlers();
+    let result = run(cli).and_then(|()| stage::commit_all());
+    if result.is_err() {
+        stage::abort_all();
+    }
+    if let Err(e) = result {
         // 2: bad input (nothing was computed); 1: a run that failed, or I/O.
         let code = if e.downcast_ref::<common::InputError>().is_some() {
             2
