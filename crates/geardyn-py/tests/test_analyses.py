@@ -134,9 +134,12 @@ def prop_apvsa_stiffness(s, r):
 
 
 def prop_apvsa_impact(s, r):
-    # the actuator comes back to rest after the pulse
-    assert abs(r.steady_state) < 1e-3 * r.max_flexible_angle
-    assert r.decay_time > 0
+    # the actuator comes back to rest after the pulse (no residual torque in the example)
+    assert s.to_dict()["impact"]["residual_torque"] == 0.0
+    assert abs(r.output.steady_state) < 1e-3 * abs(r.output.peak)
+    assert r.output.decay_time > 0
+    # the peak has the pulse's sign
+    assert r.output.peak * r.peak_torque > 0
 
 
 def prop_apvsa_nonlinear(s, r):

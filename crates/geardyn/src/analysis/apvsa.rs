@@ -138,7 +138,8 @@ pub struct ApvsaRow {
     pub stiffness_min_nm_per_rad: f64,
     /// Largest [N·m/rad].
     pub stiffness_max_nm_per_rad: f64,
-    /// Largest |flexible angle| under the impact test [°].
+    /// Largest |output angle| under the impact test [°]: the absolute housing
+    /// angle with the input torque-controlled, the flexible angle with it held.
     pub max_flexible_angle_deg: f64,
     /// What the flexible angle is.
     pub flexible_angle_note: String,
@@ -174,12 +175,24 @@ pub fn compare(s: &ApvsaScenario) -> Result<CompareResult> {
         apvsa: ApvsaRow {
             stiffness_min_nm_per_rad: kmin,
             stiffness_max_nm_per_rad: kmax,
-            max_flexible_angle_deg: imp.max_flexible_angle.abs().to_degrees(),
-            flexible_angle_note: format!(
-                "largest |ρ| under the {} N·m impact at H = {} mm",
-                test.peak_torque,
-                test.slider_distance * 1e3
-            ),
+            max_flexible_angle_deg: match test.input {
+                analysis::ImpactInput::TorqueControlled => imp.output.peak,
+                analysis::ImpactInput::Held => imp.max_flexible_angle,
+            }
+            .abs()
+            .to_degrees(),
+            flexible_angle_note: match test.input {
+                analysis::ImpactInput::TorqueControlled => format!(
+                    "largest |θ_wk| (absolute output angle) under the {} N·m impact at H = {} mm, input torque-controlled",
+                    test.peak_torque,
+                    test.slider_distance * 1e3
+                ),
+                analysis::ImpactInput::Held => format!(
+                    "largest |ρ| under the {} N·m impact at H = {} mm, input held",
+                    test.peak_torque,
+                    test.slider_distance * 1e3
+                ),
+            },
         },
     })
 }

@@ -1,12 +1,20 @@
 //! Seed 000: the APVSA on Table 2.
-use super::Section;
+use super::{sig3, Section};
+
+/// Label of Table 2 read as printed: N/m, ring-mesh sign as first reconstructed.
+pub const AS_PRINTED: &str = "as printed: N/m, same-sense ring";
+/// Label of the default reading: N/mm, Willis ring-mesh sign.
+pub const CONSISTENT: &str = "consistent: N/mm, Willis";
+/// Label of Table A1's unit: N·m/° at the central gear's radius, Willis sign.
+pub const TABLE_A1: &str = "Table A1: N·m/° at r_ty, r_nn, Willis";
 use crate::analysis::apvsa::{self as an, CompareResult, IdentifyResult};
+use crate::model::apvsa::analysis::static_stiffness;
 use crate::model::apvsa::analysis::{
     DynamicStiffnessResult, ImpactResult, NonlinearEffectsResult, StiffnessResult,
 };
 use crate::reference::seed_000 as seed;
 use crate::reference::Comparison;
-use crate::scenario::apvsa::{ApvsaScenario, FILTERS};
+use crate::scenario::apvsa::{ApvsaScenario, RingMeshSignFile, StiffnessUnitFile, FILTERS};
 use crate::Result;
 
 /// The results behind the APVSA section.
@@ -24,15 +32,70 @@ pub struct ApvsaResults {
     pub identify: IdentifyResult,
     /// Table 1 with the APVSA row.
     pub compare: CompareResult,
+    /// The impact test and the torque effects under the other readings of
+    /// Table 2 (issue 13): as printed, and Table A1's N·m/°.
+    pub readings: Vec<ReadingResults>,
+}
+
+/// The results of one reading of Table 2 (mesh-stiffness unit and ring-mesh sign).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadingResults {
+    /// Label of the reading (`"as printed"`, `"consistent"`, `"N·m/°"`).
+    pub label: String,
+    /// Mesh damping ratios `(ζ_t, ζ_n)` [-].
+    pub damping_ratios: (f64, f64),
+    /// Static torque-input output stiffness at the impact's `H` [N·m/rad].
+    pub torque_input_stiffness: f64,
+    /// Impact test.
+    pub impact: ImpactResult,
+    /// Nonlinear effects, forward and prescribed.
+    pub nonlinear_effects: NonlinearEffectsResult,
+}
+
+/// The scenario `s` with Table 2 read as `unit` with ring-mesh sign `sign`.
+fn with_reading(
+    s: &ApvsaScenario,
+    unit: StiffnessUnitFile,
+    sign: RingMeshSignFile,
+) -> ApvsaScenario {
+    let mut s = s.clone();
+    s.mesh.stiffness_unit = unit;
+    s.mesh.ring_mesh_sign = sign;
+    s
+}
+
+fn reading_results(label: &str, s: &ApvsaScenario) -> Result<ReadingResults> {
+    let p = s.params()?;
+    let test = s.impact_test()?;
+    Ok(ReadingResults {
+        label: label.into(),
+        damping_ratios: p.mesh_damping_ratios(),
+        torque_input_stiffness: static_stiffness(&p, test.slider_distance)?.1,
+        impact: an::impact(s)?,
+        nonlinear_effects: an::nonlinear_effects(s)?,
+    })
 }
 
 /// Every APVSA analysis on the defaults, with the seed's numbers beside ours.
 pub fn apvsa() -> Result<(Section, ApvsaResults)> {
     let s = ApvsaScenario::example();
+    let consistent = reading_results(CONSISTENT, &s)?;
+    let readings = vec![
+        reading_results(
+            AS_PRINTED,
+            &with_reading(&s, StiffnessUnitFile::NPerM, RingMeshSignFile::AsPrinted),
+        )?,
+        consistent.clone(),
+        reading_results(
+            TABLE_A1,
+            &with_reading(&s, StiffnessUnitFile::NmPerDeg, RingMeshSignFile::Willis),
+        )?,
+    ];
     let r = ApvsaResults {
+        readings,
         stiffness: an::stiffness(&s)?,
-        impact: an::impact(&s)?,
-        nonlinear_effects: an::nonlinear_effects(&s)?,
+        impact: consistent.impact,
+        nonlinear_effects: consistent.nonlinear_effects,
         dynamic_stiffness: an::dynamic_stiffness(&s)?,
         identify: an::identify(&s, None, &FILTERS)?,
         compare: an::compare(&s)?,
@@ -74,21 +137,77 @@ pub fn apvsa() -> Result<(Section, ApvsaResults)> {
         &seed::STIFFNESS_STD_MIN,
         stds.iter().cloned().fold(f64::INFINITY, f64::min),
     ));
-    let imp = &r.impact;
-    c.push(row(
-        &seed::IMPACT_MAX_FLEXIBLE_ANGLE,
-        imp.max_flexible_angle.to_degrees(),
-    ));
-    c.push(row(&seed::IMPACT_OSCILLATIONS, imp.oscillations as f64));
-    c.push(row(&seed::IMPACT_DECAY_TIME, imp.decay_time));
-    c.push(row(
-        &seed::IMPACT_STEADY_STATE,
-        imp.steady_state.to_degrees(),
-    ));
-    let nl = &r.nonlinear_effects;
-    c.push(row(&seed::TORQUE_CHANGE_BACKLASH, nl.max_difference[0]));
-    c.push(row(&seed::TORQUE_CHANGE_DAMPING, nl.max_difference[1]));
-    c.push(row(&seed::TORQUE_CHANGE_BOTH, nl.max_difference[2]));
+    for rd in &r.readings {
+        let (zt, zn) = rd.damping_ratios;
+        c.push(
+            Comparison::text(
+                "mesh damping ratios ζ_t / ζ_n (Table 2's C at its K)",
+                "— (gear meshes: 0.02–0.1)",
+                format!("{} / {}", sig3(zt), sig3(zn)),
+                "ζ = c/(2√(k m_e)), 1/m_e = r²/J + r_xx²/J_xx",
+            )
+            .reading(rd.label.clone()),
+        );
+    }
+    for rd in &r.readings {
+        let imp = &rd.impact;
+        let o = &imp.output;
+        let rl = |c: Comparison| c.reading(rd.label.clone());
+        c.push(rl(Comparison::numeric(
+            format!(
+                "{}: absolute output angle θ_wk ({})",
+                seed::IMPACT_MAX_FLEXIBLE_ANGLE.quantity,
+                seed::IMPACT_MAX_FLEXIBLE_ANGLE.source
+            ),
+            &seed::IMPACT_MAX_FLEXIBLE_ANGLE,
+            o.peak.to_degrees(),
+        )));
+        c.push(rl(Comparison::numeric(
+            format!(
+                "{}: flexible angle ρ = θ_wk − G θ_m",
+                seed::IMPACT_MAX_FLEXIBLE_ANGLE.quantity
+            ),
+            &seed::IMPACT_MAX_FLEXIBLE_ANGLE,
+            imp.max_flexible_angle.to_degrees(),
+        )));
+        c.push(rl(row(&seed::IMPACT_OSCILLATIONS, o.oscillations as f64)));
+        c.push(rl(row(&seed::IMPACT_DECAY_TIME, o.decay_time)));
+        c.push(rl(row(
+            &seed::IMPACT_STEADY_STATE,
+            o.steady_state.to_degrees(),
+        )
+        .note(format!(
+            "residual torque {} N·m assumed; {} N·m (= K_free · 3.66°, opposite to the pulse) would hold 3.66°",
+            imp.residual_torque,
+            sig3(rd.torque_input_stiffness * seed::IMPACT_STEADY_STATE.value.to_radians())
+        ))));
+    }
+    for rd in &r.readings {
+        let nl = &rd.nonlinear_effects;
+        let rl = |c: Comparison| c.reading(rd.label.clone());
+        for (k, sv) in [
+            &seed::TORQUE_CHANGE_BACKLASH,
+            &seed::TORQUE_CHANGE_DAMPING,
+            &seed::TORQUE_CHANGE_BOTH,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            c.push(rl(Comparison::numeric(
+                format!("{} ({}), forward simulation", sv.quantity, sv.source),
+                sv,
+                nl.max_difference[k],
+            )));
+            c.push(rl(Comparison::numeric(
+                format!(
+                    "{} ({}), Eq. 17 on prescribed motion",
+                    sv.quantity, sv.source
+                ),
+                sv,
+                nl.prescribed_max_difference[k],
+            )));
+        }
+    }
     c.push(row(
         &seed::DYNAMIC_STIFFNESS_MAX_ERROR,
         r.dynamic_stiffness.max_error,

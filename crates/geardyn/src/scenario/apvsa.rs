@@ -5,10 +5,10 @@ use super::Checker;
 use crate::identify::FilterKind;
 use crate::integrate::Method;
 use crate::model::apvsa::analysis::{
-    DynamicStiffness, ImpactTest, NonlinearEffects, StiffnessSweep,
+    DynamicStiffness, ImpactInput, ImpactTest, NonlinearEffects, StiffnessSweep,
 };
 use crate::model::apvsa::identification::{FilterSettings, IdentificationExperiment};
-use crate::model::apvsa::{ApvsaParams, MeshStiffnessUnit, RingMeshSign};
+use crate::model::apvsa::{ApvsaParams, MeshStiffnessUnit, PulseShape, RingMeshSign};
 use crate::Result;
 
 /// The default scenario: Table 2 of seed 000 plus the documented choices.
@@ -217,14 +217,66 @@ pub struct StiffnessSection {
 #[allow(missing_docs)]
 pub struct ImpactSection {
     pub h_mm: f64,
-    /// [N·m]
+    /// [N·m] (sign: direction)
     pub peak_torque: f64,
     /// \[s\]
     pub pulse_duration: f64,
+    /// `"half-sine"` (default), `"rectangle"` or `"triangle"`.
+    #[serde(default)]
+    pub pulse_shape: PulseShapeFile,
+    /// [N·m] after the pulse (default 0).
+    #[serde(default)]
+    pub residual_torque: f64,
+    /// `"torque-controlled"` (default) or `"held"`.
+    #[serde(default)]
+    pub input: ImpactInputFile,
     /// \[s\]
     pub duration: f64,
     /// \[s\]
     pub step: f64,
+}
+
+/// The impact pulse shape (`[impact] pulse_shape`; see [`PulseShape`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PulseShapeFile {
+    /// Half sine (default).
+    #[default]
+    HalfSine,
+    /// Constant over the duration.
+    Rectangle,
+    /// Symmetric triangle.
+    Triangle,
+}
+
+impl From<PulseShapeFile> for PulseShape {
+    fn from(s: PulseShapeFile) -> Self {
+        match s {
+            PulseShapeFile::HalfSine => PulseShape::HalfSine,
+            PulseShapeFile::Rectangle => PulseShape::Rectangle,
+            PulseShapeFile::Triangle => PulseShape::Triangle,
+        }
+    }
+}
+
+/// How the input is held in the impact test (`[impact] input`; see [`ImpactInput`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ImpactInputFile {
+    /// Torque-controlled, `T_i = 0` (default; the spring is the compliance).
+    #[default]
+    TorqueControlled,
+    /// Held by the servo `[drive]`.
+    Held,
+}
+
+impl From<ImpactInputFile> for ImpactInput {
+    fn from(s: ImpactInputFile) -> Self {
+        match s {
+            ImpactInputFile::TorqueControlled => ImpactInput::TorqueControlled,
+            ImpactInputFile::Held => ImpactInput::Held,
+        }
+    }
 }
 
 /// `[nonlinear_effects]`.
@@ -434,13 +486,17 @@ impl ApvsaScenario {
         let s = &self.impact;
         let mut c = Checker::new();
         c.finite("impact.peak_torque", s.peak_torque, "N·m")
-            .positive("impact.pulse_duration", s.pulse_duration, "s");
+            .positive("impact.pulse_duration", s.pulse_duration, "s")
+            .finite("impact.residual_torque", s.residual_torque, "N·m");
         Self::run_checks(&mut c, "impact", s.duration, s.step);
         c.finish()?;
         Ok(ImpactTest {
             slider_distance: self.h_range("impact.h_mm", s.h_mm)?,
             peak_torque: s.peak_torque,
             pulse_duration: s.pulse_duration,
+            pulse_shape: s.pulse_shape.into(),
+            residual_torque: s.residual_torque,
+            input: s.input.into(),
             duration: s.duration,
             method: self.method(s.step)?,
             settling_fraction: 0.05,

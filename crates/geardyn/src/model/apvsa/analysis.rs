@@ -2,7 +2,7 @@
 //! `H`, impact at minimum stiffness, nonlinear effects on the output torque,
 //! dynamic stiffness with `H(t)`. Plain data in, plain series out; the CLI
 //! writes files and plots.
-use super::{Apvsa, ApvsaParams, InputDrive, Load, Sine, SliderSchedule, GRAVITY, SUN};
+use super::{Apvsa, ApvsaParams, InputDrive, Load, PulseShape, Sine, SliderSchedule, GRAVITY, SUN};
 use crate::integrate::{solve_recorded, Method, Recorder, Span};
 use crate::system::{LuWorkspace, StructuralSystem};
 use crate::table::{columns, Table, Tables};
@@ -250,15 +250,35 @@ pub fn static_state(model: &Apvsa, angle: f64) -> Result<Vec<f64>> {
     Ok(f)
 }
 
+/// How the main motor holds the input shaft during the impact test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ImpactInput {
+    /// Torque-controlled input (`k_d = c_d = 0`, `T_i = 0`): the sun turns
+    /// with the gear train and the rack spring (Eq. 1) is the compliance, as
+    /// in the seed's test (the default).
+    #[default]
+    TorqueControlled,
+    /// Input held by the position servo `k_d`, `c_d` (the earlier test): the
+    /// gear meshes are the compliance.
+    Held,
+}
+
 /// Settings of the impact test (seed §3.2, Figure 10).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ImpactTest {
     /// `H` \[m\] (seed: 110 mm, minimum stiffness).
     pub slider_distance: f64,
-    /// Peak impact torque [N·m] (seed: 26).
+    /// Peak impact torque [N·m] (seed: 26; the sign sets the direction).
     pub peak_torque: f64,
-    /// Half-sine pulse duration \[s\] (*chosen*: 0.02; the seed says "instantaneous").
+    /// Pulse duration `τ` \[s\] (*chosen*: 0.02; the seed says "instantaneous").
     pub pulse_duration: f64,
+    /// Pulse shape (*chosen*: half sine).
+    pub pulse_shape: PulseShape,
+    /// Residual torque on the housing after the pulse [N·m] (*chosen*: 0, none).
+    pub residual_torque: f64,
+    /// How the input is held.
+    pub input: ImpactInput,
     /// Simulated time \[s\].
     pub duration: f64,
     /// Integrator (the seed's Simulink runs are fixed-step; default RK4, 50 µs).
@@ -271,11 +291,79 @@ impl Default for ImpactTest {
     fn default() -> Self {
         ImpactTest {
             slider_distance: 0.110,
-            peak_torque: 26.0,
+            peak_torque: -26.0,
             pulse_duration: 0.02,
+            pulse_shape: PulseShape::HalfSine,
+            residual_torque: 0.0,
+            input: ImpactInput::TorqueControlled,
             duration: 4.0,
             method: Method::Rk4 { step: 5e-5 },
             settling_fraction: 0.05,
+        }
+    }
+}
+
+/// Peak, oscillations, decay and steady state of one response `x(t)` to the
+/// impact pulse starting at `t_0`:
+/// ```text
+/// peak      x(t*) with |x(t*)| = max |x|
+/// steady    x_ss = mean of the last 10 % of the samples
+/// decay     t_d − t_0,  t_d = last sample with |x − x_ss| > f |x(t*)|
+/// cycles    ⌈n/2⌉, n = crossings of x_ss between t* and t_d
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ResponseMetrics {
+    /// Signed value of largest magnitude [unit of x].
+    pub peak: f64,
+    /// Oscillations `⌈n/2⌉` [-].
+    pub oscillations: usize,
+    /// Decay time \[s\].
+    pub decay_time: f64,
+    /// Steady state [unit of x].
+    pub steady_state: f64,
+}
+
+impl ResponseMetrics {
+    /// The metrics of `x` sampled at `times` for a pulse starting at `t0` \[s\]
+    /// and a settling band `fraction` of the peak.
+    pub fn of(times: &[f64], x: &[f64], t0: f64, fraction: f64) -> Self {
+        if x.is_empty() {
+            return ResponseMetrics {
+                peak: f64::NAN,
+                oscillations: 0,
+                decay_time: f64::NAN,
+                steady_state: f64::NAN,
+            };
+        }
+        let (kmax, _) =
+            x.iter().enumerate().fold(
+                (0, 0.0),
+                |(ib, vb), (i, v)| if v.abs() > vb { (i, v.abs()) } else { (ib, vb) },
+            );
+        let peak = x[kmax];
+        let tail = (x.len() / 10).max(1);
+        let steady = x[x.len() - tail..].iter().sum::<f64>() / tail as f64;
+        let band = fraction * peak.abs();
+        let last_out = (0..x.len())
+            .rev()
+            .find(|&k| (x[k] - steady).abs() > band)
+            .unwrap_or(0);
+        let mut crossings: usize = 0;
+        let mut prev = x[kmax] - steady;
+        for &r in &x[kmax..=last_out.max(kmax)] {
+            let d = r - steady;
+            if d * prev < 0.0 {
+                crossings += 1;
+            }
+            if d != 0.0 {
+                prev = d;
+            }
+        }
+        ResponseMetrics {
+            peak,
+            oscillations: crossings.div_ceil(2),
+            decay_time: (times[last_out] - t0).max(0.0),
+            steady_state: steady,
         }
     }
 }
@@ -289,80 +377,92 @@ pub struct ImpactResult {
     pub peak_torque: f64,
     /// Pulse duration \[s\].
     pub pulse_duration: f64,
+    /// Pulse shape.
+    pub pulse_shape: PulseShape,
+    /// Pulse impulse `∫T_p dt` [N·m·s].
+    pub pulse_impulse: f64,
+    /// Residual torque after the pulse [N·m].
+    pub residual_torque: f64,
+    /// How the input was held.
+    pub input: ImpactInput,
+    /// Static output stiffness of that input condition, `K_free` or `K_held` [N·m/rad].
+    pub static_stiffness: f64,
     /// Sample times \[s\].
     #[serde(skip)]
     pub times: Vec<f64>,
-    /// Flexible angle `ρ(t)` \[rad\].
+    /// Flexible angle `ρ(t) = θ_wk − G θ_m` \[rad\].
     #[serde(skip)]
     pub flexible_angle: Vec<f64>,
+    /// Absolute output (housing) angle `θ_wk(t)` \[rad\].
+    #[serde(skip)]
+    pub output_angle: Vec<f64>,
     /// Output torque `T_hk(t)` [N·m].
     #[serde(skip)]
     pub output_torque: Vec<f64>,
     /// Signed flexible angle of largest magnitude \[rad\].
     pub max_flexible_angle: f64,
-    /// Oscillations: half the number of crossings of the steady state after the
-    /// peak while `|ρ − ρ_ss|` exceeds the settling band.
+    /// Oscillations of the flexible angle (see [`ResponseMetrics`]).
     pub oscillations: usize,
-    /// Time from the pulse start until `|ρ − ρ_ss|` stays inside the band \[s\].
+    /// Decay time of the flexible angle \[s\].
     pub decay_time: f64,
     /// Steady-state flexible angle (mean of the last 10 %) \[rad\].
     pub steady_state: f64,
+    /// The same metrics of the absolute output angle `θ_wk` \[rad\].
+    pub output: ResponseMetrics,
 }
 
-/// Impact test: input held, a half-sine torque pulse on the housing at `t = 0.1 s`.
+/// Impact test: a torque pulse of the given shape on the housing at
+/// `t_0 = 0.1 s`, then the residual torque; the input torque-controlled
+/// (`T_i = 0`) or held by the servo.
 pub fn impact(params: &ApvsaParams, test: &ImpactTest) -> Result<ImpactResult> {
     let t0 = 0.1;
     let load = Load {
         pulse_peak: test.peak_torque,
         pulse_start: t0,
         pulse_duration: test.pulse_duration,
+        pulse_shape: test.pulse_shape,
+        residual_torque: test.residual_torque,
         ..Default::default()
     };
+    let mut p = params.clone();
+    if test.input == ImpactInput::TorqueControlled {
+        p.drive_stiffness = 0.0;
+        p.drive_damping = 0.0;
+    }
+    let (held, free) = static_stiffness(params, test.slider_distance)?;
     let model = Apvsa::new(
-        params.clone(),
+        p,
         SliderSchedule::Constant(test.slider_distance),
         InputDrive::default(),
         load,
     )?;
     let rec = run(model, test.duration, &test.method, 1e-3)?;
     let rho = col(&rec, "flexible_angle");
+    let theta = col(&rec, "theta_housing");
     let torque = col(&rec, "output_torque");
-    let (kmax, _) =
-        rho.iter().enumerate().fold(
-            (0, 0.0),
-            |(ib, vb), (i, v)| if v.abs() > vb { (i, v.abs()) } else { (ib, vb) },
-        );
-    let peak = rho[kmax];
-    let tail = rho.len() / 10;
-    let steady = rho[rho.len() - tail..].iter().sum::<f64>() / tail.max(1) as f64;
-    let band = test.settling_fraction * peak.abs();
-    let last_out = (0..rho.len())
-        .rev()
-        .find(|&k| (rho[k] - steady).abs() > band)
-        .unwrap_or(0);
-    let decay_time = (rec.times[last_out] - t0).max(0.0);
-    let mut crossings: usize = 0;
-    let mut prev = rho[kmax] - steady;
-    for &r in &rho[kmax..=last_out.max(kmax)] {
-        let d = r - steady;
-        if d * prev < 0.0 {
-            crossings += 1;
-        }
-        if d != 0.0 {
-            prev = d;
-        }
-    }
+    let flex = ResponseMetrics::of(&rec.times, &rho, t0, test.settling_fraction);
+    let output = ResponseMetrics::of(&rec.times, &theta, t0, test.settling_fraction);
     Ok(ImpactResult {
         slider_distance: test.slider_distance,
         peak_torque: test.peak_torque,
         pulse_duration: test.pulse_duration,
+        pulse_shape: test.pulse_shape,
+        pulse_impulse: test.peak_torque * test.pulse_duration * test.pulse_shape.impulse_factor(),
+        residual_torque: test.residual_torque,
+        input: test.input,
+        static_stiffness: match test.input {
+            ImpactInput::TorqueControlled => free,
+            ImpactInput::Held => held,
+        },
         times: rec.times.clone(),
         flexible_angle: rho,
+        output_angle: theta,
         output_torque: torque,
-        max_flexible_angle: peak,
-        oscillations: crossings.div_ceil(2),
-        decay_time,
-        steady_state: steady,
+        max_flexible_angle: flex.peak,
+        oscillations: flex.oscillations,
+        decay_time: flex.decay_time,
+        steady_state: flex.steady_state,
+        output,
     })
 }
 
@@ -375,6 +475,10 @@ impl Tables for ImpactResult {
                 (
                     "flexible_angle_deg",
                     self.flexible_angle.iter().map(|x| x.to_degrees()).collect(),
+                ),
+                (
+                    "output_angle_deg",
+                    self.output_angle.iter().map(|x| x.to_degrees()).collect(),
                 ),
                 ("output_torque", self.output_torque.clone()),
             ]),
@@ -442,6 +546,98 @@ pub struct NonlinearEffectsResult {
     pub separation_fraction: [f64; 2],
     /// Largest |ΔT_hk| between the two backlash values (both nonlinearities on) [N·m].
     pub backlash_value_difference: f64,
+    /// Eq. 17 on the prescribed motion of the linear forward run, for
+    /// (linear, backlash only, switching damping only, both) [N·m].
+    #[serde(skip)]
+    pub prescribed_output_torque: [Vec<f64>; 4],
+    /// Largest |ΔT_hk| of Eq. 17 on prescribed motion against its linear
+    /// evaluation: by backlash, by damping, by both [N·m].
+    pub prescribed_max_difference: [f64; 3],
+    /// Closed-form bound of the prescribed backlash effect,
+    /// `(a_o/a_p) n_p r_xx K_ty b_xt` (the dead zone removes at most `K b` of
+    /// each sun-mesh force) [N·m].
+    pub prescribed_backlash_bound: f64,
+}
+
+/// A prescribed motion: coordinates `q(t_k)`, speeds `q̇(t_k)` and
+/// accelerations `q̈(t_k)` of the APVSA at the sample times (the seed's Adams
+/// angles; here a forward run).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrescribedMotion {
+    /// Sample times `t_k` \[s\], strictly increasing.
+    pub times: Vec<f64>,
+    /// `q(t_k)`, one row of `n_p + 3` coordinates per sample \[rad\].
+    pub q: Vec<Vec<f64>>,
+    /// `q̇(t_k)` \[rad/s\].
+    pub v: Vec<Vec<f64>>,
+    /// `q̈(t_k)` \[rad/s²\].
+    pub a: Vec<Vec<f64>>,
+}
+
+impl PrescribedMotion {
+    /// The coordinates and speeds a run recorded (its first `2n` columns),
+    /// with the accelerations by central differences of the speeds
+    /// (one-sided at the ends), as a Simulink model differentiates imported
+    /// angles: `q̈_k = (q̇_{k+1} − q̇_{k−1})/(t_{k+1} − t_{k−1})`.
+    pub fn from_recorder(rec: &Recorder, dofs: usize) -> Self {
+        let w = rec.names.len();
+        let row = |k: usize, off: usize| rec.values[k * w + off..k * w + off + dofs].to_vec();
+        let n = rec.len();
+        let v: Vec<Vec<f64>> = (0..n).map(|k| row(k, dofs)).collect();
+        let a = (0..n)
+            .map(|k| {
+                let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                let dt = rec.times[hi] - rec.times[lo];
+                v[hi]
+                    .iter()
+                    .zip(&v[lo])
+                    .map(|(x, y)| (x - y) / dt)
+                    .collect()
+            })
+            .collect();
+        PrescribedMotion {
+            times: rec.times.clone(),
+            q: (0..n).map(|k| row(k, 0)).collect(),
+            v,
+            a,
+        }
+    }
+}
+
+/// Eq. 17 evaluated on a prescribed motion (the seed's Simulink model fed
+/// with Adams angles, §3.3): the output torque on the housing
+/// ```text
+/// T_hk,i = r_xx F_t,i − s (r_xx/r_nn) (T_s − J_nn θ̈_nn)/n_p − J_xx θ̈_xi    (Eq. 15 with Eq. 2, = a_p F_h,i)
+/// T_hk   = (a_o/a_p) Σ_i T_hk,i                                            [N·m]
+/// ```
+/// with `F_t,i` the sun–planet mesh law (Eqs. 9–12) of `model` (its dead zone
+/// and damping switch), `T_s` Eq. 1, `s` the ring-mesh sign; the ring load is
+/// shared equally by the planets, as the seed's ½ J_nn θ̈_nn says. Nothing is
+/// integrated: the nonlinearities act on the given deflections only.
+pub fn eq17_output_torque(model: &Apvsa, motion: &PrescribedMotion) -> Vec<f64> {
+    let p = &model.params;
+    let np = p.planets as f64;
+    let s = p.ring_mesh_sign.planet_coefficient();
+    let ring_arm = p.planet_radius / p.ring_radius;
+    motion
+        .times
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let (q, v, a) = (&motion.q[k], &motion.v[k], &motion.a[k]);
+            let (h, _, _) = model.slider.at(t);
+            let (ap, ao) = model.lever_arms(h);
+            let ring = (model.spring_torque(q, v) - p.ring_inertia * a[super::RING]) / np;
+            let planets: f64 = (0..p.planets)
+                .map(|i| {
+                    let x = super::planet(i);
+                    let (_, _, ft) = model.sun_mesh(q, v, q[x], v[x]);
+                    p.planet_radius * ft - s * ring_arm * ring - p.planet_inertia * a[x]
+                })
+                .sum();
+            ao / ap * planets
+        })
+        .collect()
 }
 
 /// Output torque with linear and nonlinear backlash and damping.
@@ -496,7 +692,47 @@ pub fn nonlinear_effects(
         d.iter().filter(|x| x.abs() <= b).count() as f64 / d.len().max(1) as f64
     };
     let tb: Vec<Vec<f64>> = b_recs.iter().map(|r| col(r, "output_torque")).collect();
+    // Prescribed motion: the angles of the linear forward run, fed into Eq. 17
+    // with each variant's mesh law (the seed's Adams → Simulink route).
+    let motion = PrescribedMotion::from_recorder(&recs[0], params.planets + 3);
+    let prescribed = variants
+        .iter()
+        .map(|&(d, sw)| {
+            let mut p = params.clone();
+            p.backlash_dead_zone = d;
+            p.switching_damping = sw;
+            p.housing_stiffness = study.environment_stiffness;
+            let model = Apvsa::new(
+                p,
+                SliderSchedule::Constant(study.slider_distance),
+                drive,
+                Load::default(),
+            )?;
+            Ok(eq17_output_torque(&model, &motion))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let (ap, ao) = (
+        0.5 * study.slider_distance,
+        params.lever_half_length - 0.5 * study.slider_distance,
+    );
+    let prescribed_backlash_bound = ao / ap
+        * params.planets as f64
+        * params.planet_radius
+        * params.sun_mesh_stiffness
+        * params.sun_backlash;
     Ok(NonlinearEffectsResult {
+        prescribed_max_difference: [
+            maxdiff(&prescribed[1], &prescribed[0]),
+            maxdiff(&prescribed[2], &prescribed[0]),
+            maxdiff(&prescribed[3], &prescribed[0]),
+        ],
+        prescribed_backlash_bound,
+        prescribed_output_torque: [
+            prescribed[0].clone(),
+            prescribed[1].clone(),
+            prescribed[2].clone(),
+            prescribed[3].clone(),
+        ],
         slider_distance: study.slider_distance,
         backlash_values: study.backlash_values,
         max_output_torque: torques[0].iter().fold(0.0f64, |a, b| a.max(b.abs())),
@@ -546,6 +782,22 @@ impl Tables for NonlinearEffectsResult {
                 ("sun_backlash_fn_b2", r.sun_backlash_fn[1].clone()),
                 ("ring_backlash_fn_b1", r.ring_backlash_fn[0].clone()),
                 ("ring_backlash_fn_b2", r.ring_backlash_fn[1].clone()),
+                (
+                    "eq17_prescribed_linear",
+                    r.prescribed_output_torque[0].clone(),
+                ),
+                (
+                    "eq17_prescribed_backlash",
+                    r.prescribed_output_torque[1].clone(),
+                ),
+                (
+                    "eq17_prescribed_switching_damping",
+                    r.prescribed_output_torque[2].clone(),
+                ),
+                (
+                    "eq17_prescribed_both",
+                    r.prescribed_output_torque[3].clone(),
+                ),
             ]),
         )]
     }

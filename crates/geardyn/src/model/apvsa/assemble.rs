@@ -8,9 +8,9 @@
 //! meshes   GearMesh δ = r θ_gear ∓ r_xx θ_xi − A sin ψ,  K (1 + κ cos ψ), dead zone, switch (Eqs. 3–12)
 //!          (sun: −; ring: + with the Willis sign, − as first printed: RingMeshSign)
 //! levers   Lever planet–housing, arms H/2 and ℓ − H/2 of the slider H(t)           (Eqs. 15–20)
-//! housing  TorsionalShaft to ground (K_wk, C_wk); loads T_ext(t), the half-sine pulse, −m g a cos θ_wk
+//! housing  TorsionalShaft to ground (K_wk, C_wk); loads T_ext(t), the half-sine or triangle pulse, −m g a cos θ_wk
 //! ```
-use super::{Apvsa, SliderSchedule};
+use super::{Apvsa, PulseShape, SliderSchedule};
 use crate::element::{
     AppliedLoad, Backlash, DriveFrame, GearMesh, GravityTorque, Lever, LeverArm, MeshError,
     MeshLaw, MeshStiffness, SpeedDrive, SwitchingDamping, TorsionalShaft,
@@ -27,6 +27,40 @@ fn sine(s: &super::Sine) -> TimeLaw {
         frequency_hz: s.frequency_hz,
         phase: s.phase,
     }
+}
+
+/// The impact pulse as a time law: the half sine exactly, the triangle as a
+/// three-point table; a rectangle or a residual torque has a jump no table
+/// of strictly increasing times represents, and is refused.
+fn pulse_law(load: &super::Load) -> Result<TimeLaw> {
+    let (p, t0, tau) = (load.pulse_peak, load.pulse_start, load.pulse_duration);
+    let unsupported = |field: &str, v: f64, range: &str| {
+        Err(crate::Error::out_of_range(
+            &format!("load.{field}"),
+            v,
+            "",
+            &format!("{range} (the assembly form of the APVSA)"),
+        ))
+    };
+    if tau > 0.0 && load.residual_torque != 0.0 {
+        return unsupported("residual_torque", load.residual_torque, "0");
+    }
+    Ok(match load.pulse_shape {
+        PulseShape::HalfSine => TimeLaw::HalfSinePulse {
+            peak: p,
+            start: t0,
+            duration: tau,
+        },
+        PulseShape::Triangle if tau > 0.0 => TimeLaw::Tabulated {
+            times: vec![t0, t0 + 0.5 * tau, t0 + tau],
+            values: vec![0.0, p, 0.0],
+            periodic: false,
+        },
+        PulseShape::Rectangle if tau > 0.0 && p != 0.0 => {
+            return unsupported("pulse_shape", 1.0, "half-sine or triangle");
+        }
+        _ => TimeLaw::ZERO,
+    })
 }
 
 /// Builds the assembly of `model` (see the module docs).
@@ -78,17 +112,7 @@ pub fn assemble(model: &Apvsa) -> Result<Assembly> {
         "load_torque",
         AppliedLoad::new(th, sine(&model.load.torque))?,
     )?;
-    b.add_element(
-        "load_pulse",
-        AppliedLoad::new(
-            th,
-            TimeLaw::HalfSinePulse {
-                peak: model.load.pulse_peak,
-                start: model.load.pulse_start,
-                duration: model.load.pulse_duration,
-            },
-        )?,
-    )?;
+    b.add_element("load_pulse", AppliedLoad::new(th, pulse_law(&model.load)?)?)?;
     b.add_element(
         "load_gravity",
         GravityTorque::new(th, model.load.mass, model.load.arm)?,
@@ -257,6 +281,12 @@ mod tests {
             pulse_peak: uniform(rng, 0.0, 3.0),
             pulse_start: uniform(rng, 0.0, 0.2),
             pulse_duration: uniform(rng, 0.0, 0.1),
+            pulse_shape: if rng.next_u64() % 2 == 0 {
+                PulseShape::HalfSine
+            } else {
+                PulseShape::Triangle
+            },
+            residual_torque: 0.0,
             mass: uniform(rng, 0.0, 2.0),
             arm: uniform(rng, 0.0, 0.2),
         };

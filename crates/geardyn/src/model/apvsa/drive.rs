@@ -111,11 +111,51 @@ pub struct InputDrive {
     pub torque: Sine,
 }
 
+/// Shape `s(u)` of the impact pulse over its duration, `u = (t − t_0)/τ ∈ [0, 1]`:
+/// ```text
+/// HalfSine   s = sin(π u)              impulse ∫T_p dt = (2/π) T_peak τ
+/// Rectangle  s = 1                     impulse T_peak τ
+/// Triangle   s = 1 − |2u − 1|          impulse T_peak τ / 2
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PulseShape {
+    /// Half sine (the default).
+    #[default]
+    HalfSine,
+    /// Constant over the duration.
+    Rectangle,
+    /// Symmetric triangle, peak at mid-duration.
+    Triangle,
+}
+
+impl PulseShape {
+    /// `s(u)` for `u ∈ [0, 1]` [-].
+    #[inline]
+    pub fn value(self, u: f64) -> f64 {
+        match self {
+            PulseShape::HalfSine => (std::f64::consts::PI * u).sin(),
+            PulseShape::Rectangle => 1.0,
+            PulseShape::Triangle => 1.0 - (2.0 * u - 1.0).abs(),
+        }
+    }
+
+    /// Impulse of a pulse of unit peak and unit duration, `∫₀¹ s(u) du` [-].
+    pub fn impulse_factor(self) -> f64 {
+        match self {
+            PulseShape::HalfSine => 2.0 / std::f64::consts::PI,
+            PulseShape::Rectangle => 1.0,
+            PulseShape::Triangle => 0.5,
+        }
+    }
+}
+
 /// The load on the output housing (the `f(θ_m)` of Eq. 20, taken as a torque on the housing).
 ///
 /// ```text
-/// T_load(t, θ_wk) = T_ext(t) + T_p(t) − m g a cos θ_wk                [N·m]
-/// T_p(t) = T_peak sin(π (t − t_0)/τ)  for t_0 ≤ t ≤ t_0 + τ, else 0   (impact pulse)
+/// T_load(t, θ_wk) = T_ext(t) + T_p(t) + T_r(t) − m g a cos θ_wk                [N·m]
+/// T_p(t) = T_peak s((t − t_0)/τ)  for t_0 ≤ t ≤ t_0 + τ, else 0   (impact pulse, shape s)
+/// T_r(t) = T_res                  for t > t_0 + τ, else 0         (residual load after the impact)
 /// ```
 /// `m g a cos θ_wk` is a point mass `m` on an arm `a` that is horizontal at
 /// `θ_wk = 0` (the dynamic-stiffness rig of seed §4.3, Eq. 50).
@@ -129,6 +169,10 @@ pub struct Load {
     pub pulse_start: f64,
     /// `τ` \[s\] (0: no pulse).
     pub pulse_duration: f64,
+    /// Pulse shape `s`.
+    pub pulse_shape: PulseShape,
+    /// `T_res` [N·m], applied after the pulse ends (only with a pulse).
+    pub residual_torque: f64,
     /// `m` \[kg\].
     pub mass: f64,
     /// `a` \[m\].
@@ -144,12 +188,13 @@ impl Load {
     pub fn torque_at(&self, t: f64, housing_angle: f64) -> f64 {
         let mut torque =
             self.torque.value(t) - self.mass * GRAVITY * self.arm * housing_angle.cos();
-        if self.pulse_duration > 0.0
-            && t >= self.pulse_start
-            && t <= self.pulse_start + self.pulse_duration
-        {
-            torque += self.pulse_peak
-                * (std::f64::consts::PI * (t - self.pulse_start) / self.pulse_duration).sin();
+        if self.pulse_duration > 0.0 && t >= self.pulse_start {
+            let u = (t - self.pulse_start) / self.pulse_duration;
+            if u <= 1.0 {
+                torque += self.pulse_peak * self.pulse_shape.value(u);
+            } else {
+                torque += self.residual_torque;
+            }
         }
         torque
     }

@@ -33,7 +33,7 @@ mod drive;
 pub mod identification;
 mod params;
 
-pub use drive::{InputDrive, Load, Sine, SliderSchedule, GRAVITY};
+pub use drive::{InputDrive, Load, PulseShape, Sine, SliderSchedule, GRAVITY};
 pub use params::{ApvsaParams, MeshStiffnessUnit, RingMeshSign, TABLE_2_MESH_STIFFNESS};
 
 use crate::element::{Backlash, SwitchingDamping};

@@ -348,3 +348,149 @@ fn torque_input_stiffness_closed_form_and_the_sign_error() {
     let expected = ((1.0 + rho) / (1.0 - rho)).powi(2);
     assert!((k[0] / k[1] - expected).abs() < 2e-5 * expected);
 }
+
+/// Issue 13 item 2: the mesh damping ratios of Table 2's C at its K, by hand
+/// from `ζ = c/(2√(k m_e))`, `1/m_e = r_g²/J_g + r_xx²/J_xx` (Table 2):
+/// sun `1/m_e = 0.0255²/8.858e-4 + 0.0388²/9.724e-4 = 2.28226 kg⁻¹`, ring
+/// `0.1095²/1.669e-3 + 1.54817 = 8.73227 kg⁻¹`; read in N/m,
+/// `ζ_t = 45/(2√(1613 · 0.438162)) = 0.8463`, `ζ_n = 35/(2√(1774 · 0.114518)) = 1.2278`
+/// (the issue's 0.85 and 1.23); in N/mm both are `√1000` smaller (0.0268, 0.0388).
+#[test]
+fn mesh_damping_ratios_of_both_readings() {
+    let printed = ApvsaParams::table2_in(MeshStiffnessUnit::NewtonPerMetre);
+    let (zt, zn) = printed.mesh_damping_ratios();
+    assert!(
+        (zt - 0.8463).abs() < 2e-4 && (zn - 1.2278).abs() < 2e-4,
+        "{zt} {zn}"
+    );
+    let (ct, cn) = ApvsaParams::table2().mesh_damping_ratios();
+    let r = 1000f64.sqrt();
+    assert!((ct * r - zt).abs() < 1e-12 && (cn * r - zn).abs() < 1e-12);
+    assert!((0.02..0.1).contains(&ct) && (0.02..0.1).contains(&cn));
+}
+
+/// Rigid-gear inertia at the output with the input free (the sun, planets and
+/// ring turn with the housing, `θ_m = θ_wk/G`, `θ_x = (r_ty/r_xx) θ_m`,
+/// `θ_nn = −s (r_ty/r_nn) θ_m`) [kg·m²].
+fn reflected_inertia(p: &ApvsaParams, g: f64) -> f64 {
+    let (kx, kn) = (p.sun_radius / p.planet_radius, p.sun_radius / p.ring_radius);
+    p.housing_inertia
+        + (p.sun_inertia + p.planets as f64 * p.planet_inertia * kx * kx + p.ring_inertia * kn * kn)
+            / (g * g)
+}
+
+/// Issue 13 item 3, the torque-controlled impact: after the pulse the housing
+/// rings at the rigid-gear output mode `ω = √(K_free/J_eff)` (Rayleigh, with
+/// [`reflected_inertia`]; the meshes' compliance and the damping shift it by
+/// well under 1 %), and the residual torque leaves `θ_wk = T_res/K_free`.
+#[test]
+fn torque_controlled_impact_rings_at_the_spring_mode() {
+    let p = ApvsaParams::table2();
+    let h = 0.110;
+    let test = ImpactTest {
+        residual_torque: -1.0,
+        duration: 6.0,
+        ..Default::default()
+    };
+    let r = impact(&p, &test).unwrap();
+    let model = Apvsa::at_slider_distance(p.clone(), h).unwrap();
+    let g = model.kinematic_ratio(h);
+    let (_, free) = static_stiffness(&p, h).unwrap();
+    assert_eq!(r.static_stiffness, free);
+    let omega = (free / reflected_inertia(&p, g)).sqrt();
+    // Period from the crossings of the steady state between 0.3 s and 2 s.
+    let ss = r.output.steady_state;
+    let up: Vec<f64> = (1..r.times.len())
+        .filter(|&k| r.times[k] > 0.3 && r.times[k] < 2.0)
+        .filter(|&k| r.output_angle[k - 1] < ss && r.output_angle[k] >= ss)
+        .map(|k| {
+            let (a, b) = (r.output_angle[k - 1] - ss, r.output_angle[k] - ss);
+            r.times[k - 1] + (r.times[k] - r.times[k - 1]) * (-a / (b - a))
+        })
+        .collect();
+    assert!(up.len() >= 4, "{up:?}");
+    let period = (up[up.len() - 1] - up[0]) / (up.len() - 1) as f64;
+    let closed = std::f64::consts::TAU / omega;
+    assert!(
+        (period - closed).abs() < 1e-2 * closed,
+        "period {period} vs {closed}"
+    );
+    assert!(
+        // The last-10 % mean still carries the decaying ring (0.13 % measured).
+        (ss - test.residual_torque / free).abs() < 3e-3 * (test.residual_torque / free).abs(),
+        "steady {ss} vs {}",
+        test.residual_torque / free
+    );
+    // With the input free the gear train turns rigidly: ρ stays far below θ_wk.
+    assert!(r.max_flexible_angle.abs() < 0.05 * r.output.peak.abs());
+}
+
+/// Issue 13 item 4: Eq. 17 on the motion of a forward run, with that run's
+/// own mesh law, gives back the run's output torque `Σ a_o F_h,i` (finely
+/// sampled so the central-difference accelerations are accurate).
+#[test]
+fn eq17_on_the_forward_motion_is_the_forward_torque() {
+    for sign in [RingMeshSign::Willis, RingMeshSign::AsPrinted] {
+        let mut p = ApvsaParams::table2();
+        p.ring_mesh_sign = sign;
+        p.housing_stiffness = 20.0;
+        p.backlash_dead_zone = false;
+        p.switching_damping = false;
+        let drive = InputDrive {
+            reference: Sine {
+                amplitude: 0.5,
+                frequency_hz: 1.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let model = Apvsa::new(p, SliderSchedule::Constant(0.08), drive, Load::default()).unwrap();
+        let rec = run(model.clone(), 0.3, &RK4, 5e-5).unwrap();
+        let mut motion = PrescribedMotion::from_recorder(&rec, model.dofs());
+        let fwd = col(&rec, "output_torque");
+        let scale = fwd.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let worst = |eq17: &[f64]| {
+            (1..fwd.len() - 1)
+                .map(|k| (eq17[k] - fwd[k]).abs())
+                .fold(0.0f64, f64::max)
+        };
+        // Central-difference accelerations: the mesh and slider modes
+        // (0.2–1 kHz) at 20 kHz sampling leave an error of order (ω h)²/6.
+        let fd = worst(&eq17_output_torque(&model, &motion));
+        assert!(fd < 1e-2 * scale, "{sign:?}: {fd} of {scale}");
+        // Exact accelerations M⁻¹ F(t, q, q̇): Eq. 17 is then an identity.
+        let m = model.mass_matrix();
+        let mut f = vec![0.0; model.dofs()];
+        for k in 0..motion.times.len() {
+            model.force(motion.times[k], &motion.q[k], &motion.v[k], &mut f);
+            for (i, a) in motion.a[k].iter_mut().enumerate() {
+                *a = f[i] / m[(i, i)];
+            }
+        }
+        let exact = worst(&eq17_output_torque(&model, &motion));
+        assert!(exact < 1e-10 * scale, "{sign:?}: {exact} of {scale}");
+    }
+}
+
+/// Issue 13 item 4: on prescribed motion the dead zone removes exactly `K b`
+/// from every loaded sun-mesh force, so the backlash effect of Eq. 17 is the
+/// closed form `(a_o/a_p) n_p r_xx K_ty b_xt` once the flanks are loaded
+/// beyond the gap (κ = 0).
+#[test]
+fn prescribed_backlash_effect_is_the_closed_form() {
+    let study = NonlinearEffects {
+        duration: 0.5,
+        ..Default::default()
+    };
+    let p = ApvsaParams::table2();
+    let r = nonlinear_effects(&p, &study).unwrap();
+    let bound = r.prescribed_backlash_bound;
+    // (a_o/a_p) n_p r_xx K b at H = 80 mm: (60/40) · 2 · 0.0388 · 1.613e6 · 1e-6.
+    let closed = 1.5 * 2.0 * 0.0388 * 1.613e6 * 1e-6;
+    assert!((bound - closed).abs() < 1e-12 * closed);
+    assert!(
+        (r.prescribed_max_difference[0] - bound).abs() < 1e-9 * bound,
+        "{} vs {bound}",
+        r.prescribed_max_difference[0]
+    );
+}
