@@ -1,6 +1,6 @@
 //! `geardyn spur-pair <time|sweep|spectrum|bifurcation>`: parse, call the library, write, draw.
 use crate::common::{info, lib_error, load_params, out_dir, Bar, CommonArgs};
-use crate::output::{emit_json, write_result};
+use crate::output::{emit_json, write_json, write_result, CsvStream};
 use crate::plot::{line_plot, plot, scatter_plot, PlotSpec, Series};
 use crate::report::Figure;
 use anyhow::Result;
@@ -50,11 +50,32 @@ pub fn run(cmd: Command) -> Result<()> {
         Command::Time { common } => {
             let (s, label) = load(&common)?;
             let dir = out_dir(&common)?;
-            let r = an::time(&s, &Bar::new()).map_err(lib_error(&label))?;
-            if let Some(dir) = dir {
-                write_time(&dir, &r)?;
-                info(format!("wrote {}", dir.display()));
-            }
+            // Streamed: the samples go to time.csv as they are computed (or
+            // nowhere without -o), so memory does not grow with the duration.
+            let r = match &dir {
+                Some(dir) => {
+                    let expected =
+                        (s.run.duration * s.run.sample_rate_hz).clamp(0.0, 1e9) as usize + 1;
+                    let mut csv =
+                        CsvStream::create(&dir.join("time.csv"), &an::output_names(), expected)?;
+                    let run = an::time_streamed(&s, &Bar::new(), &mut csv);
+                    let mut r = match run {
+                        Ok(r) => r,
+                        // A failed write cancels the run: report the write error.
+                        Err(e) => {
+                            return Err(csv.take_error().unwrap_or_else(|| lib_error(&label)(e)))
+                        }
+                    };
+                    r.series = csv.plot_table();
+                    csv.finish()?;
+                    write_json(&dir.join("summary.json"), &r)?;
+                    draw_time(dir, &r)?;
+                    info(format!("wrote {}", dir.display()));
+                    r
+                }
+                None => an::time_streamed(&s, &Bar::new(), &mut geardyn::integrate::Discard)
+                    .map_err(lib_error(&label))?,
+            };
             if common.json {
                 emit_json(&r)?;
             }

@@ -5,6 +5,7 @@
 //! `pressure_angle_deg`, `speed_rpm`, `backlash_um`, `stiffness_gn_per_m`).
 //! Radii default to module and teeth; inertias default to disc or rim rules
 //! (see [`BodyFile`]); both can be given explicitly.
+use crate::error::FileField;
 use crate::integrate::Method;
 use crate::model::planetary::analysis::{CampbellSettings, TransientSettings};
 use crate::model::planetary::{solver_defaults, PlanetaryTrain};
@@ -306,15 +307,77 @@ impl PlanetaryFile {
             ">= 1 [[stage]] table",
         )
         .finite("speed_rpm", self.speed_rpm, "rpm");
+        // Upper and lower bounds far beyond any gearbox, so that a finite
+        // value in the file cannot overflow or underflow in SI (issue 14).
+        c.within("speed_rpm", self.speed_rpm, "rpm", -1e7, 1e7)
+            .within("output_torque_nm", self.output_torque_nm, "N·m", -1e9, 1e9);
         for (j, s) in self.stage.iter().enumerate() {
-            c.positive(&format!("stage[{j}].module_mm"), s.module_mm, "mm")
-                .within(
-                    &format!("stage[{j}].pressure_angle_deg"),
-                    s.pressure_angle_deg,
-                    "deg",
-                    1.0,
-                    59.0,
-                );
+            c.require(
+                s.planets.unwrap_or(1) <= 64,
+                &format!("stage[{j}].planets"),
+                s.planets.unwrap_or(1) as f64,
+                "",
+                "<= 64",
+            )
+            .within(
+                &format!("stage[{j}].sensor_radius_mm"),
+                s.sensor_radius_mm,
+                "mm",
+                1e-3,
+                1e5,
+            )
+            .within(
+                &format!("stage[{j}].sensor_angle_deg"),
+                s.sensor_angle_deg,
+                "deg",
+                -3600.0,
+                3600.0,
+            );
+            for (name, b) in [("sun", &s.sun), ("ring", &s.ring), ("carrier", &s.carrier)] {
+                c.within(&format!("stage[{j}].{name}.mass"), b.mass, "kg", 1e-6, 1e7)
+                    .within(
+                        &format!("stage[{j}].{name}.bearing_stiffness"),
+                        b.bearing_stiffness,
+                        "N/m",
+                        0.0,
+                        1e15,
+                    )
+                    .within(
+                        &format!("stage[{j}].{name}.torsional_stiffness"),
+                        b.torsional_stiffness,
+                        "N·m/rad",
+                        0.0,
+                        1e15,
+                    );
+            }
+            c.within(
+                &format!("stage[{j}].planet.mass"),
+                s.planet.mass,
+                "kg",
+                1e-6,
+                1e7,
+            )
+            .within(
+                &format!("stage[{j}].planet.bearing_stiffness"),
+                s.planet.bearing_stiffness,
+                "N/m",
+                0.0,
+                1e15,
+            );
+            c.within(
+                &format!("stage[{j}].module_mm"),
+                s.module_mm,
+                "mm",
+                0.01,
+                1000.0,
+            )
+            .within(
+                &format!("stage[{j}].pressure_angle_deg"),
+                s.pressure_angle_deg,
+                "deg",
+                1.0,
+                59.0,
+            );
             for (name, m) in [("sun_mesh", &s.sun_mesh), ("ring_mesh", &s.ring_mesh)] {
                 c.within(
                     &format!("stage[{j}].{name}.stiffness_variation"),
@@ -425,7 +488,9 @@ impl PlanetaryFile {
                 switching_damping: f.switching_damping,
             },
         };
-        params.validate()?;
+        params
+            .validate()
+            .map_err(|e| e.as_in_file(&PLANETARY_FILE_FIELDS))?;
         Ok(params)
     }
 
@@ -546,3 +611,60 @@ impl PlanetaryFile {
             .finish()
     }
 }
+
+/// The planetary parameters' places in the scenario file (issue 14 item 5:
+/// a message names the field as written in the file, in the file's unit).
+/// Parameters derived from several fields (radii from module and teeth, the
+/// stiffness amplitude from the mean and the variation) keep their names.
+const PLANETARY_FILE_FIELDS: [FileField; 10] = [
+    FileField::scaled(
+        "stages[*].sun_mesh.stiffness_mean",
+        "stage[*].sun_mesh.stiffness_gn_per_m",
+        1e-9,
+        "GN/m",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.stiffness_mean",
+        "stage[*].ring_mesh.stiffness_gn_per_m",
+        1e-9,
+        "GN/m",
+    ),
+    FileField::scaled(
+        "stages[*].sun_mesh.half_backlash",
+        "stage[*].sun_mesh.backlash_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.half_backlash",
+        "stage[*].ring_mesh.backlash_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].sun_mesh.ste_amplitude",
+        "stage[*].sun_mesh.ste_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_mesh.ste_amplitude",
+        "stage[*].ring_mesh.ste_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].sun_eccentricity",
+        "stage[*].sun_eccentricity_um",
+        1e6,
+        "µm",
+    ),
+    FileField::scaled(
+        "stages[*].ring_eccentricity",
+        "stage[*].ring_eccentricity_um",
+        1e6,
+        "µm",
+    ),
+    FileField::si("output_torque", "output_torque_nm", "N·m"),
+    FileField::prefix("stages[*].", "stage[*]."),
+];
