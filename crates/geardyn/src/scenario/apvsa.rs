@@ -6,10 +6,10 @@ use crate::error::FileField;
 use crate::identify::FilterKind;
 use crate::integrate::Method;
 use crate::model::apvsa::analysis::{
-    DynamicStiffness, ImpactTest, NonlinearEffects, StiffnessSweep,
+    DynamicStiffness, ImpactInput, ImpactTest, NonlinearEffects, StiffnessSweep,
 };
 use crate::model::apvsa::identification::{FilterSettings, IdentificationExperiment};
-use crate::model::apvsa::ApvsaParams;
+use crate::model::apvsa::{ApvsaParams, MeshStiffnessUnit, PulseShape, RingMeshSign};
 use crate::Result;
 
 /// The default scenario: Table 2 of seed 000 plus the documented choices.
@@ -72,15 +72,65 @@ pub struct Gears {
     pub ring_radius_mm: f64,
 }
 
+/// The unit Table 2's mesh stiffnesses are read in (`[mesh] stiffness_unit`;
+/// see [`MeshStiffnessUnit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StiffnessUnitFile {
+    /// N/m as printed.
+    NPerM,
+    /// N/mm (a kN/m ↔ kN/mm misprint; the default).
+    #[default]
+    NPerMm,
+    /// Table A1's N·m/°, at the central gear's radius (r_ty, r_nn).
+    NmPerDeg,
+}
+
+impl From<StiffnessUnitFile> for MeshStiffnessUnit {
+    fn from(u: StiffnessUnitFile) -> Self {
+        match u {
+            StiffnessUnitFile::NPerM => MeshStiffnessUnit::NewtonPerMetre,
+            StiffnessUnitFile::NPerMm => MeshStiffnessUnit::NewtonPerMillimetre,
+            StiffnessUnitFile::NmPerDeg => MeshStiffnessUnit::NewtonMetrePerDegree,
+        }
+    }
+}
+
+/// The ring-mesh sign (`[mesh] ring_mesh_sign`; see [`RingMeshSign`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RingMeshSignFile {
+    /// Sun and ring turn opposite ways (Willis; default).
+    #[default]
+    Willis,
+    /// Sun and ring turn the same way (the first reconstruction of Eq. 3).
+    AsPrinted,
+}
+
+impl From<RingMeshSignFile> for RingMeshSign {
+    fn from(s: RingMeshSignFile) -> Self {
+        match s {
+            RingMeshSignFile::Willis => RingMeshSign::Willis,
+            RingMeshSignFile::AsPrinted => RingMeshSign::AsPrinted,
+        }
+    }
+}
+
 /// `[mesh]` (Table 2).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct Mesh {
-    /// [N/m]
+    /// Table 2's number for `K_tyxx`, in `stiffness_unit`.
     pub sun_stiffness: f64,
-    /// [N/m]
+    /// Table 2's number for `K_nnxx`, in `stiffness_unit`.
     pub ring_stiffness: f64,
+    /// `"n-per-mm"` (default), `"n-per-m"` (as printed) or `"nm-per-deg"` (Table A1).
+    #[serde(default)]
+    pub stiffness_unit: StiffnessUnitFile,
+    /// `"willis"` (default) or `"as-printed"`.
+    #[serde(default)]
+    pub ring_mesh_sign: RingMeshSignFile,
     /// [-]
     pub stiffness_variation: f64,
     /// [N·s/m]
@@ -168,14 +218,66 @@ pub struct StiffnessSection {
 #[allow(missing_docs)]
 pub struct ImpactSection {
     pub h_mm: f64,
-    /// [N·m]
+    /// [N·m] (sign: direction)
     pub peak_torque: f64,
     /// \[s\]
     pub pulse_duration: f64,
+    /// `"half-sine"` (default), `"rectangle"` or `"triangle"`.
+    #[serde(default)]
+    pub pulse_shape: PulseShapeFile,
+    /// [N·m] after the pulse (default 0).
+    #[serde(default)]
+    pub residual_torque: f64,
+    /// `"torque-controlled"` (default) or `"held"`.
+    #[serde(default)]
+    pub input: ImpactInputFile,
     /// \[s\]
     pub duration: f64,
     /// \[s\]
     pub step: f64,
+}
+
+/// The impact pulse shape (`[impact] pulse_shape`; see [`PulseShape`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PulseShapeFile {
+    /// Half sine (default).
+    #[default]
+    HalfSine,
+    /// Constant over the duration.
+    Rectangle,
+    /// Symmetric triangle.
+    Triangle,
+}
+
+impl From<PulseShapeFile> for PulseShape {
+    fn from(s: PulseShapeFile) -> Self {
+        match s {
+            PulseShapeFile::HalfSine => PulseShape::HalfSine,
+            PulseShapeFile::Rectangle => PulseShape::Rectangle,
+            PulseShapeFile::Triangle => PulseShape::Triangle,
+        }
+    }
+}
+
+/// How the input is held in the impact test (`[impact] input`; see [`ImpactInput`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ImpactInputFile {
+    /// Torque-controlled, `T_i = 0` (default; the spring is the compliance).
+    #[default]
+    TorqueControlled,
+    /// Held by the servo `[drive]`.
+    Held,
+}
+
+impl From<ImpactInputFile> for ImpactInput {
+    fn from(s: ImpactInputFile) -> Self {
+        match s {
+            ImpactInputFile::TorqueControlled => ImpactInput::TorqueControlled,
+            ImpactInputFile::Held => ImpactInput::Held,
+        }
+    }
 }
 
 /// `[nonlinear_effects]`.
@@ -285,8 +387,11 @@ impl ApvsaScenario {
             sun_teeth: g.sun_teeth,
             ring_teeth: g.ring_teeth,
             planet_teeth: g.planet_teeth,
-            sun_mesh_stiffness: m.sun_stiffness,
-            ring_mesh_stiffness: m.ring_stiffness,
+            sun_mesh_stiffness: MeshStiffnessUnit::from(m.stiffness_unit)
+                .to_si(m.sun_stiffness, g.sun_radius_mm * MM),
+            ring_mesh_stiffness: MeshStiffnessUnit::from(m.stiffness_unit)
+                .to_si(m.ring_stiffness, g.ring_radius_mm * MM),
+            ring_mesh_sign: m.ring_mesh_sign.into(),
             mesh_stiffness_variation: m.stiffness_variation,
             sun_mesh_damping: m.sun_damping,
             ring_mesh_damping: m.ring_damping,
@@ -397,13 +502,17 @@ impl ApvsaScenario {
         let s = &self.impact;
         let mut c = Checker::new();
         c.finite("impact.peak_torque", s.peak_torque, "N·m")
-            .positive("impact.pulse_duration", s.pulse_duration, "s");
+            .positive("impact.pulse_duration", s.pulse_duration, "s")
+            .finite("impact.residual_torque", s.residual_torque, "N·m");
         Self::run_checks(&mut c, "impact", s.duration, s.step);
         c.finish()?;
         Ok(ImpactTest {
             slider_distance: self.h_range("impact.h_mm", s.h_mm)?,
             peak_torque: s.peak_torque,
             pulse_duration: s.pulse_duration,
+            pulse_shape: s.pulse_shape.into(),
+            residual_torque: s.residual_torque,
+            input: s.input.into(),
             duration: s.duration,
             method: self.method(s.step)?,
             settling_fraction: 0.05,
