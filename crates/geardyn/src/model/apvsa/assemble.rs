@@ -249,7 +249,7 @@ mod tests {
     }
 
     fn random_model(rng: &mut ChaCha8Rng) -> Apvsa {
-        let mut p = if rng.next_u64() % 2 == 0 {
+        let mut p = if rng.next_u64().is_multiple_of(2) {
             ApvsaParams::table2()
         } else {
             ApvsaParams::table2_as_printed()
@@ -281,7 +281,7 @@ mod tests {
             pulse_peak: uniform(rng, 0.0, 3.0),
             pulse_start: uniform(rng, 0.0, 0.2),
             pulse_duration: uniform(rng, 0.0, 0.1),
-            pulse_shape: if rng.next_u64() % 2 == 0 {
+            pulse_shape: if rng.next_u64().is_multiple_of(2) {
                 PulseShape::HalfSine
             } else {
                 PulseShape::Triangle
