@@ -9,6 +9,7 @@ use crate::model::roller_screw::RollerScrew;
 use crate::scenario::roller_screw::RollerScrewScenario;
 use crate::stiffness::mesh_energy::GearPair;
 use crate::stiffness::thread::ThreadStiffnessReport;
+use crate::stiffness::thread_load::ThreadLoadDistribution;
 use crate::table::{columns, Table, Tables};
 use crate::{Error, Result};
 
@@ -35,6 +36,7 @@ pub fn run_settings(s: &RollerScrewScenario) -> Result<RunSettings> {
         sample_rate_hz: s.run.sample_rate_hz,
         oversample: s.run.oversample,
         method: method(s)?,
+        initial: s.initial_conditions()?,
     })
 }
 
@@ -86,6 +88,7 @@ pub fn kinematics(s: &RollerScrewScenario) -> Result<KinematicsResult> {
         duration: k.duration,
         method: method(s)?.with_step(k.step),
         band: k.settle_band,
+        initial: s.initial_conditions()?,
     };
     analysis::kinematics(&s.params()?, &settings)
 }
@@ -215,7 +218,11 @@ pub struct MeshStiffnessResult {
     pub screw_roller_thread: ThreadStiffnessReport,
     /// Roller–nut thread pair.
     pub roller_nut_thread: ThreadStiffnessReport,
-    /// What the model uses.
+    /// Load distribution over the engaged threads of one roller (bar–spring
+    /// model, `stiffness::thread_load`) at `thread_load`, with its secant and
+    /// tangent per-roller stiffness.
+    pub thread_load_distribution: ThreadLoadDistribution,
+    /// What the model uses (`[thread_stiffness]`, else `[contact]`).
     pub model_thread_stiffness_per_roller: ModelThreadStiffness,
     /// Stiffness over one mesh cycle: `roller_angle_rad`, `time_s`, `mesh_stiffness` [N/m].
     #[serde(skip)]
@@ -224,7 +231,21 @@ pub struct MeshStiffnessResult {
 
 impl Tables for MeshStiffnessResult {
     fn tables(&self) -> Vec<(String, Table)> {
-        vec![("mesh_stiffness".into(), self.cycle.clone())]
+        let d = &self.thread_load_distribution;
+        vec![
+            ("mesh_stiffness".into(), self.cycle.clone()),
+            (
+                "thread_load_distribution".into(),
+                columns(vec![
+                    (
+                        "station",
+                        (0..d.screw_thread_loads.len()).map(|j| j as f64).collect(),
+                    ),
+                    ("screw_thread_load", d.screw_thread_loads.clone()),
+                    ("nut_thread_load", d.nut_thread_loads.clone()),
+                ]),
+            ),
+        ]
     }
 }
 
@@ -243,7 +264,7 @@ pub fn mesh_stiffness(s: &RollerScrewScenario) -> Result<MeshStiffnessResult> {
     let time: Vec<f64> = angle.iter().map(|a| a / period / fm).collect();
     let k: Vec<f64> = samples.iter().map(|p| p.1).collect();
     let (screw_pair, nut_pair) = s.thread_pairs()?;
-    let load = s.operation.axial_load.abs().max(1.0);
+    let load = s.thread_stiffness_load();
     let thread = |p: &crate::stiffness::thread::ThreadPairParams| {
         p.stiffness(load)
             .map_err(|e| Error::from(e).context("thread stiffness"))
@@ -261,6 +282,7 @@ pub fn mesh_stiffness(s: &RollerScrewScenario) -> Result<MeshStiffnessResult> {
         thread_load: load,
         screw_roller_thread: thread(&screw_pair)?,
         roller_nut_thread: thread(&nut_pair)?,
+        thread_load_distribution: s.thread_load_distribution()?,
         model_thread_stiffness_per_roller: ModelThreadStiffness {
             screw_roller: params.screw_thread_stiffness,
             roller_nut: params.nut_thread_stiffness,

@@ -386,11 +386,18 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
             for j in 0..n_g {
                 if j == gi || crossed(w.g_tmp[j], w.g_old[j]) {
                     stats.events[j] += 1;
+                    observer.event(t, j, &w.y);
                 }
             }
         } else {
             if locate {
-                super::fixed::count_sign_changes(&w.g_old, &w.g_new, &mut stats.events);
+                // A crossing located at the step end (θ = 1): the end state is past it.
+                for j in 0..n_g {
+                    if crossed(w.g_old[j], w.g_new[j]) {
+                        stats.events[j] += 1;
+                        observer.event(t_new, j, &w.y_new);
+                    }
+                }
             }
             std::mem::swap(&mut w.y, &mut w.y_new);
             w.k.swap(0, 6);

@@ -71,6 +71,11 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
     let mut out = vec![0.0; n_out];
     let mut g_old = vec![0.0; n_g];
     let mut g_new = vec![0.0; n_g];
+    // Event location on the Hermite interpolant, only for observers that ask.
+    let locate = n_g > 0 && observer.wants_events();
+    let mut g_tmp = vec![0.0; if locate { n_g } else { 0 }];
+    let mut x_event = vec![0.0; if locate { n } else { 0 }];
+    let mut located: Vec<(f64, usize)> = Vec::with_capacity(if locate { n_g } else { 0 });
     let mut stats = Stats {
         events: vec![0; n_g],
         ..Stats::default()
@@ -136,12 +141,49 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         system.rhs(t_next, &x_new, &mut f_new);
         stats.rhs_evaluations += 1;
         stats.steps += 1;
+        if n_g > 0 {
+            system.switching_functions(t_next, &x_new, &mut g_new);
+        }
+        located.clear();
+        if locate {
+            for gi in 0..n_g {
+                if crossed(g_old[gi], g_new[gi]) {
+                    let theta = locate_on_hermite(
+                        system,
+                        t,
+                        hh,
+                        [&x, &f, &x_new, &f_new],
+                        gi,
+                        g_old[gi],
+                        g_new[gi],
+                        &mut x_event,
+                        &mut g_tmp,
+                    );
+                    located.push((theta, gi));
+                }
+            }
+            // Time order (a handful of entries: insertion sort, no allocation).
+            for i in 1..located.len() {
+                let mut j = i;
+                while j > 0 && located[j - 1].0 > located[j].0 {
+                    located.swap(j - 1, j);
+                    j -= 1;
+                }
+            }
+        }
+        let mut next_event = 0;
         while next_sample < n_samples {
             let ts = span.sample_time(next_sample);
             if ts > t_next + 1e-9 * hh {
                 break;
             }
             let theta = (ts - t) / hh;
+            while next_event < located.len() && located[next_event].0 <= theta {
+                let (th, gi) = located[next_event];
+                hermite(th, hh, &x, &f, &x_new, &f_new, &mut x_event);
+                observer.event(t + th * hh, gi, &x_event);
+                next_event += 1;
+            }
             if theta >= 1.0 - 1e-9 {
                 system.outputs(ts, &x_new, &f_new, &mut out);
             } else {
@@ -154,8 +196,13 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
             stats.samples += 1;
             next_sample += 1;
         }
+        while next_event < located.len() {
+            let (th, gi) = located[next_event];
+            hermite(th, hh, &x, &f, &x_new, &f_new, &mut x_event);
+            observer.event(t + th * hh, gi, &x_event);
+            next_event += 1;
+        }
         if n_g > 0 {
-            system.switching_functions(t_next, &x_new, &mut g_new);
             count_sign_changes(&g_old, &g_new, &mut stats.events);
             std::mem::swap(&mut g_old, &mut g_new);
         }
@@ -176,4 +223,57 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         t,
         state: x,
     }
+}
+
+/// Brackets the root of switching function `gi` within the step `[t, t + h]`
+/// on the cubic Hermite interpolant of `[x0, f0, x1, f1]` by the Illinois
+/// (modified regula falsi) method and returns the right end `θ_b ∈ (0, 1]`
+/// of the final bracket (just past the surface), `θ_b − θ_a ≤ 1e-12`.
+#[allow(clippy::too_many_arguments)]
+fn locate_on_hermite<S: OdeSystem + ?Sized>(
+    system: &S,
+    t: f64,
+    h: f64,
+    [x0, f0, x1, f1]: [&[f64]; 4],
+    gi: usize,
+    g_a0: f64,
+    g_b0: f64,
+    xs: &mut [f64],
+    g: &mut [f64],
+) -> f64 {
+    let (mut a, mut b) = (0.0_f64, 1.0_f64);
+    let (mut ga, mut gb) = (g_a0, g_b0);
+    let mut side = 0i32;
+    for _ in 0..200 {
+        if b - a <= 1e-12 {
+            break;
+        }
+        let mut c = if gb != ga {
+            b - gb * (b - a) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        hermite(c, h, x0, f0, x1, f1, xs);
+        system.switching_functions(t + c * h, xs, g);
+        let gc = g[gi];
+        if crossed(ga, gc) {
+            b = c;
+            gb = gc;
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            ga = gc;
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    b
 }

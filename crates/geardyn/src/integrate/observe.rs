@@ -13,6 +13,28 @@ pub trait Observer {
     fn cancelled(&self) -> bool {
         false
     }
+
+    /// Whether the fixed-step methods (Euler, RK4) should locate switching
+    /// events for [`event`](Self::event): they then bracket each sign change
+    /// of a switching function within a step on the step's cubic Hermite
+    /// interpolant (the one the samples use) by the Illinois method to
+    /// `1e-12` of the step. Extra switching-function evaluations only: the
+    /// steps, the samples and the results are unchanged. Dormand–Prince
+    /// locates events whenever its `locate_events` is on, whatever this says.
+    /// Default `false`.
+    fn wants_events(&self) -> bool {
+        false
+    }
+
+    /// A located zero of switching function `index` (of
+    /// [`OdeSystem::switching_functions`](crate::system::OdeSystem::switching_functions))
+    /// at time `t` [s]; `state` is the state there, just past the surface (the
+    /// function already has its new sign). Calls come in time order,
+    /// interleaved with [`observe`](Self::observe). Made by Dormand–Prince
+    /// with event location (at its located events, and at a crossing that
+    /// falls on a step end) and by Euler and RK4 when
+    /// [`wants_events`](Self::wants_events); Newmark makes none. Default: nothing.
+    fn event(&mut self, _t: f64, _index: usize, _state: &[f64]) {}
 }
 
 /// Watches long analyses from outside: progress reports and a stop request,
@@ -52,6 +74,12 @@ impl<O: Observer + ?Sized> Observer for Monitored<'_, O> {
     }
     fn cancelled(&self) -> bool {
         self.monitor.cancelled()
+    }
+    fn wants_events(&self) -> bool {
+        self.inner.wants_events()
+    }
+    fn event(&mut self, t: f64, index: usize, state: &[f64]) {
+        self.inner.event(t, index, state)
     }
 }
 

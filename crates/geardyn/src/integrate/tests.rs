@@ -259,6 +259,83 @@ fn dormand_prince_locates_every_contact() {
     assert!(rec.len() > 100);
 }
 
+/// Collects the located events `(t, index, q)` and can ask the fixed-step
+/// methods for them.
+#[derive(Default)]
+struct Events {
+    want: bool,
+    events: Vec<(f64, usize, f64)>,
+    samples: Vec<f64>,
+}
+
+impl Observer for Events {
+    fn observe(&mut self, _t: f64, out: &[f64]) {
+        self.samples.push(out[0]);
+    }
+    fn wants_events(&self) -> bool {
+        self.want
+    }
+    fn event(&mut self, t: f64, index: usize, state: &[f64]) {
+        self.events.push((t, index, state[0]));
+    }
+}
+
+/// The event hook: from (q, v) = (0, 1) the mass reaches the wall q = b at
+/// t₁ = b/v (free flight) and leaves it after half a contact period,
+/// t₂ = t₁ + π/sqrt(k) (closed form); both Dormand–Prince (located events)
+/// and RK4 (located on its Hermite interpolant) report them there, in time
+/// order, with the state just past the surface.
+#[test]
+fn event_hook_reports_located_crossings() {
+    let sys = GapOscillator { b: 0.1, k: 400.0 };
+    let (t1, t2) = (0.1, 0.1 + std::f64::consts::PI / 20.0);
+    let span = Span::new(0.0, 0.3, 0.01);
+    let methods = [
+        Method::DormandPrince(DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-13,
+            ..Default::default()
+        }),
+        Method::Rk4 { step: 1e-4 },
+    ];
+    for m in methods {
+        let mut obs = Events {
+            want: true,
+            ..Default::default()
+        };
+        let out = integrate(&sys, &m, &[0.0, 1.0], &span, &mut obs).unwrap();
+        assert!(out.status.is_completed());
+        let first: Vec<_> = obs.events.iter().filter(|e| e.1 == 0).collect();
+        assert!(first.len() >= 2, "{:?}", obs.events);
+        assert!((first[0].0 - t1).abs() < 1e-8, "{} {:?}", m.name(), first[0]);
+        assert!((first[1].0 - t2).abs() < 1e-8, "{} {:?}", m.name(), first[1]);
+        assert!(first[0].2 >= 0.1 && first[1].2 <= 0.1);
+        assert!(obs.events.windows(2).all(|w| w[0].0 <= w[1].0));
+        assert_eq!(obs.events.len() as u64, out.stats.total_events());
+    }
+}
+
+/// Asking for events leaves a fixed-step run bit-identical (location only
+/// evaluates switching functions on the interpolant).
+#[test]
+fn event_location_keeps_fixed_step_runs_bit_identical() {
+    let sys = GapOscillator { b: 0.1, k: 400.0 };
+    let span = Span::new(0.0, 1.0, 0.003);
+    for m in [Method::Rk4 { step: 7e-4 }, Method::ForwardEuler { step: 1e-4 }] {
+        let mut with = Events {
+            want: true,
+            ..Default::default()
+        };
+        let mut without = Events::default();
+        let a = integrate(&sys, &m, &[0.0, 1.0], &span, &mut with).unwrap();
+        let b = integrate(&sys, &m, &[0.0, 1.0], &span, &mut without).unwrap();
+        assert_eq!(a.stats, b.stats);
+        assert_eq!(a.state, b.state);
+        assert_eq!(with.samples, without.samples);
+        assert!(!with.events.is_empty() && without.events.is_empty());
+    }
+}
+
 struct Explode;
 impl OdeSystem for Explode {
     fn dimension(&self) -> usize {

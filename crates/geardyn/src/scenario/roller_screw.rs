@@ -7,7 +7,10 @@
 use super::solver::SolverSection;
 use super::Checker;
 use crate::element::MeshStiffness;
-use crate::model::roller_screw::{ChippedTooth, MeshPhasing, PittedFlank, RollerScrewParams};
+use crate::model::roller_screw::{
+    coordinate_index, ChippedTooth, InitialConditions, MeshPhasing, PittedFlank, RollerScrewParams,
+    BODY_DOFS, ROLLER_DOFS,
+};
 use crate::stiffness::hertz::HertzPointContact;
 use crate::stiffness::mesh_energy::{
     FaceWidthProfile, GearKind, GearPair, GearPairParams, GearParams,
@@ -15,6 +18,8 @@ use crate::stiffness::mesh_energy::{
 use crate::stiffness::thread::{
     prs_curvatures, Linearisation as ThreadLinearisation, ThreadBody, ThreadPairParams, ThreadTooth,
 };
+use crate::stiffness::thread_load::{SupportSide, ThreadLoadDistribution, ThreadLoadModel};
+use std::collections::BTreeMap;
 use crate::{Error, Result};
 use std::f64::consts::{PI, TAU};
 
@@ -46,6 +51,136 @@ pub struct RollerScrewScenario {
     pub clearance_sweep: ClearanceSweep,
     /// `[fault]`.
     pub fault: Fault,
+    /// `[payload]` (optional): the mass the nut drives; absent, the bare nut
+    /// (the seed's model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<Payload>,
+    /// `[thread_stiffness]` (optional): where `K_sca`, `K_Nca` come from;
+    /// absent, the `[contact]` values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thread_stiffness: Option<ThreadStiffnessSection>,
+    /// `[initial]` (optional): the initial state of every time-domain
+    /// analysis; absent, each analysis's own (kinematics from rest, the
+    /// others from rigid-body rolling), as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<Initial>,
+}
+
+/// How the payload mass is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PayloadReading {
+    /// No payload: the nut alone (the seed's equations as printed).
+    #[default]
+    None,
+    /// The axial load is the payload's weight: `m_L = |F_a| / g` with
+    /// `F_a` = `operation.axial_load` (a vertical axis lifting a mass).
+    Weight,
+    /// `m_L` = `payload.mass`.
+    Given,
+}
+
+/// `[payload]`: the load the nut drives (seed §5.1 gives only its force, 100 N).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    /// `none`, `weight` or `given` (default `none`).
+    #[serde(default)]
+    pub reading: PayloadReading,
+    /// Payload mass for `reading = "given"` \[kg\] (default 0).
+    #[serde(default)]
+    pub mass: f64,
+    /// Gravity for `reading = "weight"` [m/s²] (default 9.80665, standard gravity).
+    #[serde(default = "default_gravity")]
+    pub gravity: f64,
+}
+
+fn default_gravity() -> f64 {
+    9.80665
+}
+
+/// Where the thread stiffness of the model comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ThreadStiffnessModel {
+    /// `contact.screw_thread_stiffness`, `contact.nut_thread_stiffness`.
+    #[default]
+    Given,
+    /// The `n` engaged pairs in parallel, equal load, each pair with one
+    /// pitch of both bodies in series (`ThreadStiffnessReport::roller_parallel`).
+    EqualSharing,
+    /// The seed's literal "series combination of all n engaged thread pairs"
+    /// (`ThreadStiffnessReport::roller_series`).
+    Series,
+    /// The bar–spring load distribution over the engaged threads
+    /// (`stiffness::thread_load`).
+    LoadDistribution,
+}
+
+/// `[thread_stiffness]`: `K_sca`, `K_Nca` per roller from the thread
+/// calculators of seed §4.2 at the operating load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThreadStiffnessSection {
+    /// `given`, `equal-sharing`, `series` or `load-distribution` (default `given`).
+    #[serde(default)]
+    pub model: ThreadStiffnessModel,
+    /// `secant` (seed §4.2: `K = F_a/δ_x`) or `tangent` (`dF/dδ`, the
+    /// stiffness of small vibrations about the loaded state); default `secant`.
+    #[serde(default)]
+    pub linearisation: ThreadLinearisationChoice,
+    /// Screw support relative to the nut's loaded end, `opposite` or `same`
+    /// (load distribution only; default `opposite`).
+    #[serde(default = "default_support")]
+    pub support: SupportSide,
+    /// Axial load the stiffness is evaluated at \[N\] (default
+    /// `|operation.axial_load|`).
+    #[serde(default)]
+    pub load: Option<f64>,
+}
+
+/// Secant or tangent thread stiffness (file values `secant`, `tangent`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ThreadLinearisationChoice {
+    /// `K = F/δ` (seed §4.2).
+    #[default]
+    Secant,
+    /// `K = dF/dδ`.
+    Tangent,
+}
+
+fn default_support() -> SupportSide {
+    SupportSide::Opposite
+}
+
+/// Base state of `[initial]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialBase {
+    /// Static deflection, rigid-body rolling at the screw speed.
+    Rolling,
+    /// Static deflection, only the screw turning.
+    Rest,
+}
+
+/// `[initial]`: initial state of the time-domain analyses, as a base state
+/// plus offsets by coordinate name (`x_s`, …, `theta_N`, `x_c1`, …, `theta_c<n_r>`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// `rolling` or `rest`; absent, each analysis's own.
+    #[serde(default)]
+    pub base: Option<InitialBase>,
+    /// Carrier angle at `t = 0` [deg] (default 0).
+    #[serde(default)]
+    pub carrier_angle_deg: f64,
+    /// Offsets added to the base positions, by coordinate [m or rad].
+    #[serde(default)]
+    pub displacement: BTreeMap<String, f64>,
+    /// Offsets added to the base velocities, by coordinate [m/s or rad/s].
+    #[serde(default)]
+    pub velocity: BTreeMap<String, f64>,
 }
 
 /// `[geometry]`.
@@ -360,6 +495,187 @@ impl RollerScrewScenario {
         Ok((pair(false)?, pair(true)?))
     }
 
+    /// The bar–spring load-distribution model of one roller's threads
+    /// ([`thread_pairs`](Self::thread_pairs) with the support side of
+    /// `[thread_stiffness]`, default `opposite`).
+    pub fn thread_load_model(&self) -> Result<ThreadLoadModel> {
+        let (screw_pair, nut_pair) = self.thread_pairs()?;
+        Ok(ThreadLoadModel {
+            screw_pair,
+            nut_pair,
+            support: self
+                .thread_stiffness
+                .as_ref()
+                .map_or(SupportSide::Opposite, |t| t.support),
+        })
+    }
+
+    /// Axial load the thread stiffness is evaluated at \[N\]:
+    /// `thread_stiffness.load`, else `|operation.axial_load|` (at least 1 N).
+    pub fn thread_stiffness_load(&self) -> f64 {
+        self.thread_stiffness
+            .as_ref()
+            .and_then(|t| t.load)
+            .unwrap_or(self.operation.axial_load.abs())
+            .max(1.0)
+    }
+
+    /// The load distribution of one roller at
+    /// [`thread_stiffness_load`](Self::thread_stiffness_load).
+    pub fn thread_load_distribution(&self) -> Result<ThreadLoadDistribution> {
+        self.thread_load_model()?
+            .distribution(self.thread_stiffness_load())
+            .map_err(|e| Error::from(e).context("thread_stiffness: load distribution"))
+    }
+
+    /// Thread stiffness per roller `(K_sca, K_Nca)` [N/m] of the model, as
+    /// `[thread_stiffness] model` says (absent or `given`: the `[contact]` values).
+    pub fn thread_stiffness_per_roller(&self) -> Result<(f64, f64)> {
+        let c = &self.contact;
+        let Some(t) = &self.thread_stiffness else {
+            return Ok((c.screw_thread_stiffness, c.nut_thread_stiffness));
+        };
+        if let Some(load) = t.load {
+            Checker::new()
+                .positive("thread_stiffness.load", load, "N")
+                .finish()?;
+        }
+        let tangent = t.linearisation == ThreadLinearisationChoice::Tangent;
+        let load = self.thread_stiffness_load();
+        let report = |series: bool| -> Result<(f64, f64)> {
+            let (mut sp, mut np) = self.thread_pairs()?;
+            let lin = if tangent {
+                ThreadLinearisation::Tangent
+            } else {
+                ThreadLinearisation::Secant
+            };
+            sp.linearisation = lin;
+            np.linearisation = lin;
+            let err = |e| Error::from(e).context("thread_stiffness");
+            let (a, b) = (
+                sp.stiffness(load).map_err(err)?,
+                np.stiffness(load).map_err(err)?,
+            );
+            Ok(if series {
+                (a.roller_series, b.roller_series)
+            } else {
+                (a.roller_parallel, b.roller_parallel)
+            })
+        };
+        match t.model {
+            ThreadStiffnessModel::Given => Ok((c.screw_thread_stiffness, c.nut_thread_stiffness)),
+            ThreadStiffnessModel::EqualSharing => report(false),
+            ThreadStiffnessModel::Series => report(true),
+            ThreadStiffnessModel::LoadDistribution => {
+                let d = self.thread_load_distribution()?;
+                Ok(if tangent {
+                    (d.screw_side_tangent, d.nut_side_tangent)
+                } else {
+                    (d.screw_side_secant, d.nut_side_secant)
+                })
+            }
+        }
+    }
+
+    /// Payload mass `m_L` \[kg\] of `[payload]` (0 when absent or `none`).
+    pub fn payload_mass(&self) -> Result<f64> {
+        let Some(p) = &self.payload else {
+            return Ok(0.0);
+        };
+        Checker::new()
+            .non_negative("payload.mass", p.mass, "kg")
+            .positive("payload.gravity", p.gravity, "m/s²")
+            .finish()?;
+        Ok(match p.reading {
+            PayloadReading::None => 0.0,
+            PayloadReading::Weight => self.operation.axial_load.abs() / p.gravity,
+            PayloadReading::Given => p.mass,
+        })
+    }
+
+    /// The `[initial]` table as model initial conditions (`None` when absent);
+    /// coordinate names are checked against the `n_r` rollers of `[geometry]`.
+    pub fn initial_conditions(&self) -> Result<Option<InitialConditions>> {
+        let Some(i) = &self.initial else {
+            return Ok(None);
+        };
+        let n = self.geometry.rollers;
+        let resolve = |table: &BTreeMap<String, f64>, what: &str| -> Result<Vec<(usize, f64)>> {
+            table
+                .iter()
+                .map(|(name, v)| {
+                    let field = format!("initial.{what}.{name}");
+                    let idx = coordinate_index(name, n).ok_or_else(|| Error::Unsupported {
+                        field: field.clone(),
+                        value: name.clone(),
+                        expected: format!(
+                            "a coordinate of the {n}-roller screw: x_s, y_s, z_s, theta_s, x_p, y_p, theta_p, x_N, y_N, z_N, theta_N, x_c1 … theta_c{n} ({} in all)",
+                            BODY_DOFS + ROLLER_DOFS * n
+                        ),
+                    })?;
+                    Checker::new().finite(&field, *v, "m or rad (SI)").finish()?;
+                    Ok((idx, *v))
+                })
+                .collect()
+        };
+        Checker::new()
+            .finite("initial.carrier_angle_deg", i.carrier_angle_deg, "deg")
+            .finish()?;
+        Ok(Some(InitialConditions {
+            rolling: i.base.map(|b| b == InitialBase::Rolling),
+            carrier_angle: i.carrier_angle_deg.to_radians(),
+            displacement: resolve(&i.displacement, "displacement")?,
+            velocity: resolve(&i.velocity, "velocity")?,
+        }))
+    }
+
+    /// Checks that the pitch diameters agree with the gears and with each
+    /// other (no pitch mismatch, Jones & Velinsky: a mismatch makes the
+    /// rollers slip on the nut and migrate axially, and the model's rigid-body
+    /// ratio, which uses both circles, would disagree with the simulated one):
+    /// ```text
+    /// d_c = m Z_c,   d_N = m Z_N,   d_N = d_s + 2 d_c          (relative tolerance 1e-6)
+    /// ```
+    pub fn check_pitch_diameters(&self) -> Result<()> {
+        let g = &self.geometry;
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1e-12);
+        let mzc = g.module_mm * g.roller_teeth as f64;
+        let mzn = g.module_mm * g.ring_teeth as f64;
+        let nut = g.screw_pitch_diameter_mm + 2.0 * g.roller_pitch_diameter_mm;
+        Checker::new()
+            .require(
+                close(g.roller_pitch_diameter_mm, mzc),
+                "geometry.roller_pitch_diameter_mm",
+                g.roller_pitch_diameter_mm,
+                "mm",
+                &format!(
+                    "= module_mm × roller_teeth = {} × {} = {} mm (the roller's thread and gear pitch circles must coincide)",
+                    g.module_mm, g.roller_teeth, mzc
+                ),
+            )
+            .require(
+                close(g.nut_pitch_diameter_mm, mzn),
+                "geometry.nut_pitch_diameter_mm",
+                g.nut_pitch_diameter_mm,
+                "mm",
+                &format!(
+                    "= module_mm × ring_teeth = {} × {} = {} mm (the nut's thread and ring-gear pitch circles must coincide)",
+                    g.module_mm, g.ring_teeth, mzn
+                ),
+            )
+            .require(
+                close(g.nut_pitch_diameter_mm, nut),
+                "geometry.nut_pitch_diameter_mm",
+                g.nut_pitch_diameter_mm,
+                "mm",
+                &format!(
+                    "= screw_pitch_diameter_mm + 2 roller_pitch_diameter_mm = {} mm (the roller touches screw and nut on one diameter)",
+                    nut
+                ),
+            )
+            .finish()
+    }
+
     /// SI model parameters.
     pub fn params(&self) -> Result<RollerScrewParams> {
         let g = &self.geometry;
@@ -441,6 +757,9 @@ impl RollerScrewScenario {
                 "\"physical\" or \"sequential\"",
             )
             .finish()?;
+        self.check_pitch_diameters()?;
+        let payload_mass = self.payload_mass()?;
+        let (screw_thread_stiffness, nut_thread_stiffness) = self.thread_stiffness_per_roller()?;
         let rs = 0.5e-3 * g.screw_pitch_diameter_mm;
         let rc = 0.5e-3 * g.roller_pitch_diameter_mm;
         let rn = 0.5e-3 * g.nut_pitch_diameter_mm;
@@ -472,6 +791,7 @@ impl RollerScrewScenario {
             carrier_inertia: m.carrier_inertia,
             nut_mass: m.nut_mass,
             nut_inertia: m.nut_inertia,
+            payload_mass,
             roller_mass: m.roller_mass,
             roller_inertia: m.roller_inertia,
             screw_radial_stiffness: s.screw_radial_stiffness,
@@ -489,10 +809,10 @@ impl RollerScrewScenario {
             carrier_nut_torsional_damping: s.carrier_nut_torsional_damping,
             pin_stiffness: s.pin_stiffness,
             pin_damping: s.pin_damping,
-            screw_thread_stiffness: c.screw_thread_stiffness,
+            screw_thread_stiffness,
             screw_thread_damping: c.screw_thread_damping,
             screw_half_clearance: c.screw_half_clearance_um * 1e-6,
-            nut_thread_stiffness: c.nut_thread_stiffness,
+            nut_thread_stiffness,
             nut_thread_damping: c.nut_thread_damping,
             nut_half_clearance: c.nut_half_clearance_um * 1e-6,
             mesh_stiffness,
@@ -610,7 +930,8 @@ impl RollerScrewScenario {
                 "µm",
             );
         }
-        c.finish()
+        c.finish()?;
+        self.initial_conditions().map(|_| ())
     }
 }
 

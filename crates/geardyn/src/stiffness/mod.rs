@@ -7,6 +7,8 @@
 //!   from complete elliptic integrals (Harris, *Rolling Bearing Analysis*).
 //! * `thread`: axial thread-pair stiffness of the screw–roller and roller–nut
 //!   pairs (seed Section 4.2).
+//! * `thread_load`: load distribution over the engaged threads of a roller
+//!   (bar–spring model) and the per-roller axial stiffness it gives.
 //!
 //! All quantities are SI: [m], [N], [Pa], [rad], [N/m].
 
@@ -15,5 +17,6 @@ pub mod hertz;
 pub mod mesh_energy;
 pub mod quadrature;
 pub mod thread;
+pub mod thread_load;
 
 pub use error::StiffnessError;

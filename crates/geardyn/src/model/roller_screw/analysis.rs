@@ -2,7 +2,7 @@
 //! with the mesh frequency, the thread-clearance sweep and the fault
 //! signatures. Numbers only; files and plots belong to the CLI. Every result
 //! serialises its scalars and hands its series over as [`Tables`].
-use super::{RollerScrew, RollerScrewParams, TP};
+use super::{roller_index, InitialConditions, RollerScrew, RollerScrewParams, TP, TS, ZN};
 use crate::integrate::{solve, solve_recorded, ChannelRecorder, Method, Recorder, Span};
 use crate::modal::{nonsymmetric_modes, state_space_modes};
 use crate::signal::{
@@ -33,6 +33,41 @@ pub struct RunSettings {
     pub oversample: usize,
     /// Integrator.
     pub method: Method,
+    /// Initial state (scenario `[initial]`); `None`: the rigid-body rolling
+    /// state at carrier angle 0 ([`RollerScrew::initial_state`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialConditions>,
+}
+
+impl RunSettings {
+    /// The initial state of a run of `model` under these settings: `initial`,
+    /// else rigid-body rolling at carrier angle 0.
+    pub fn initial_state(&self, model: &RollerScrew) -> Result<(Vec<f64>, Vec<f64>)> {
+        match &self.initial {
+            Some(ic) => model.initial_state_from(ic, true),
+            None => Ok(model.initial_state(0.0, true)),
+        }
+    }
+}
+
+/// Runs the model from `(q0, v0)` and records every output.
+pub fn run_from(
+    model: &RollerScrew,
+    q0: &[f64],
+    v0: &[f64],
+    duration: f64,
+    sample_rate_hz: f64,
+    method: &Method,
+) -> Result<Recorder> {
+    let solution = solve_recorded(
+        model,
+        method,
+        q0,
+        v0,
+        &Span::new(0.0, duration, 1.0 / sample_rate_hz),
+    )?
+    .completed("roller-screw run")?;
+    Ok(solution.samples)
 }
 
 /// Runs the model from the rigid-body rolling state (or from rest with
@@ -45,15 +80,7 @@ pub fn run(
     method: &Method,
 ) -> Result<Recorder> {
     let (q0, v0) = model.initial_state(0.0, rolling);
-    let solution = solve_recorded(
-        model,
-        method,
-        &q0,
-        &v0,
-        &Span::new(0.0, duration, 1.0 / sample_rate_hz),
-    )?
-    .completed("roller-screw run")?;
-    Ok(solution.samples)
+    run_from(model, &q0, &v0, duration, sample_rate_hz, method)
 }
 
 /// One friction case of the kinematic check (seed §5.1).
@@ -65,6 +92,13 @@ pub struct KinematicsCase {
     pub steady_ratio: f64,
     /// `steady_ratio / geometric_ratio − 1` [-].
     pub ratio_error: f64,
+    /// Simulated roller-1 spin per screw turn, both relative to the carrier,
+    /// `(θ̇_c1 − θ̇_p)/(θ̇_s − θ̇_p)` averaged over the last 20 % [-]
+    /// (rigid rolling: `−r_s/r_c`, the roller turning against the screw).
+    pub roller_spin_per_screw_turn: f64,
+    /// Simulated nut travel per screw turn `2π ż_N/θ̇_s`, averaged over the
+    /// last 20 % \[m\] (rigid rolling: the lead `L_p`).
+    pub lead: f64,
     /// First time after which the ratio stays within the band of its steady value \[s\].
     pub settling_time: f64,
     /// Sample times \[s\].
@@ -87,9 +121,13 @@ pub struct KinematicsResult {
     /// Steady ratio of the first case [-].
     pub velocity_ratio: f64,
     /// Roller turns about its own axis per screw turn, both relative to the
-    /// carrier, for rolling without slip on the screw: `r_s / r_c` [-].
+    /// carrier, for rolling without slip on the screw: `r_s / r_c` [-]
+    /// (`v_rel = 0` of seed §2.1 in the carrier frame:
+    /// `r_s (ω_s − ω_p) = −r_c (ω_c − ω_p)`; the sign, opposite rotation, is
+    /// in the simulated [`KinematicsCase::roller_spin_per_screw_turn`]).
     pub roller_spin_per_screw_turn: f64,
-    /// Nut travel per screw turn, the lead `n_s p` (rigid rolling, nut held in rotation) \[m\].
+    /// Nut travel per screw turn, the lead `L_p = n_s p` (rigid rolling, nut
+    /// held in rotation, no roller migration: seed Eqs. 8–9) \[m\].
     pub lead: f64,
     /// One case per friction value, in input order.
     pub cases: Vec<KinematicsCase>,
@@ -140,6 +178,10 @@ pub struct KinematicsSettings {
     pub method: Method,
     /// Relative band defining settling [-].
     pub band: f64,
+    /// Initial state (scenario `[initial]`); `None`: at rest, only the screw
+    /// turning (seed §5.1 "from rest").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialConditions>,
 }
 
 /// Seed §5.1: carrier/screw velocity ratio from rest at `screw_speed` [rad/s]
@@ -158,14 +200,34 @@ pub fn kinematics(params: &RollerScrewParams, s: &KinematicsSettings) -> Result<
             p.friction_coefficient = coulomb;
             p.viscous_friction = *c;
             let model = RollerScrew::new(p)?;
-            let rec = run(&model, false, duration, 2000.0 / duration, &s.method)?;
+            let (q0, v0) = match &s.initial {
+                Some(ic) => model.initial_state_from(ic, false)?,
+                None => model.initial_state(0.0, false),
+            };
+            let rec = run_from(&model, &q0, &v0, duration, 2000.0 / duration, &s.method)?;
             let ratio = rec.column("velocity_ratio").unwrap_or_default();
             let k = (0.8 * ratio.len() as f64) as usize;
-            let steady = ratio[k..].iter().sum::<f64>() / (ratio.len() - k) as f64;
+            let tail = |x: &[f64]| x[k..].iter().sum::<f64>() / (x.len() - k) as f64;
+            let steady = tail(&ratio);
+            let n = model.dofs();
+            let rate = |j: usize| rec.column_at(n + j);
+            let (ws, wp, wc, vz) = (
+                rate(TS),
+                rate(TP),
+                rate(roller_index(0) + 3),
+                rate(ZN),
+            );
+            let spin: Vec<f64> = (k..ws.len())
+                .map(|i| (wc[i] - wp[i]) / (ws[i] - wp[i]))
+                .collect();
+            let travel: Vec<f64> = (k..ws.len()).map(|i| TAU * vz[i] / ws[i]).collect();
+            let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
             Ok(KinematicsCase {
                 viscous_friction: *c,
                 steady_ratio: steady,
                 ratio_error: steady / params.geometric_velocity_ratio() - 1.0,
+                roller_spin_per_screw_turn: mean(&spin),
+                lead: mean(&travel),
                 settling_time: settling_time(&rec.times, &ratio, steady, band),
                 times: rec.times,
                 ratio,
@@ -276,7 +338,7 @@ impl Tables for VibrationResult {
 /// through the anti-alias filter before the spectra (see [`RunSettings`]).
 pub fn vibration(model: &RollerScrew, settings: &RunSettings) -> Result<VibrationResult> {
     let factor = settings.oversample.max(1);
-    let (q0, v0) = model.initial_state(0.0, true);
+    let (q0, v0) = settings.initial_state(model)?;
     let dt = 1.0 / (settings.sample_rate_hz * factor as f64);
     let span = Span::new(0.0, settings.duration, dt);
     let names = model.output_names();

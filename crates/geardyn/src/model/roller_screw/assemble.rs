@@ -41,6 +41,7 @@ pub fn assemble(model: &RollerScrew) -> Result<Assembly> {
     let nut = b.add_body(
         Body::new("nut", four)
             .with_mass(p.nut_mass)
+            .with_dof_mass(Axis::Z, p.nut_mass + p.payload_mass)
             .with_inertia(p.nut_inertia, 0.0),
     )?;
     let rollers = (0..p.rollers)

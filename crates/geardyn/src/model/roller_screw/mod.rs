@@ -59,7 +59,7 @@ mod forces;
 mod params;
 
 pub use forces::RollerForces;
-pub use params::{ChippedTooth, MeshPhasing, PittedFlank, RollerScrewParams};
+pub use params::{ChippedTooth, InitialConditions, MeshPhasing, PittedFlank, RollerScrewParams};
 
 use crate::element::{Backlash, CoulombFriction, MeshStiffness, Regularisation};
 use crate::system::{DenseMatrix, Linearisation, StructuralSystem};
@@ -98,6 +98,29 @@ pub const TN: usize = 10;
 #[inline]
 pub const fn roller_index(i: usize) -> usize {
     BODY_DOFS + ROLLER_DOFS * i
+}
+
+/// Names of the body coordinates, in the order of `q` (seed §1).
+pub const BODY_DOF_NAMES: [&str; BODY_DOFS] = [
+    "x_s", "y_s", "z_s", "theta_s", "x_p", "y_p", "theta_p", "x_N", "y_N", "z_N", "theta_N",
+];
+
+/// Name of coordinate `i` of a screw with any number of rollers: the body
+/// coordinates of [`BODY_DOF_NAMES`], then `x_c1, y_c1, z_c1, theta_c1, …`.
+pub fn coordinate_name(i: usize) -> String {
+    if i < BODY_DOFS {
+        BODY_DOF_NAMES[i].to_string()
+    } else {
+        let k = (i - BODY_DOFS) / ROLLER_DOFS + 1;
+        let name = ["x", "y", "z", "theta"][(i - BODY_DOFS) % ROLLER_DOFS];
+        format!("{name}_c{k}")
+    }
+}
+
+/// Index of the coordinate called `name` in a screw with `rollers` rollers
+/// (`None` when there is no such coordinate).
+pub fn coordinate_index(name: &str, rollers: usize) -> Option<usize> {
+    (0..BODY_DOFS + ROLLER_DOFS * rollers).find(|i| coordinate_name(*i) == name)
 }
 
 /// Extra outputs after `q`, `q'`, `q''`, in order.
@@ -289,6 +312,38 @@ impl RollerScrew {
         (q, v)
     }
 
+    /// Initial state from [`InitialConditions`]: the base state of
+    /// [`initial_state`](Self::initial_state) (rolling or at rest, at the
+    /// carrier angle `ic.carrier_angle`; `default_rolling` when `ic.rolling`
+    /// is `None`) plus the offsets. Fails naming `initial.displacement` or
+    /// `initial.velocity` when a coordinate index is out of range.
+    pub fn initial_state_from(
+        &self,
+        ic: &InitialConditions,
+        default_rolling: bool,
+    ) -> Result<(Vec<f64>, Vec<f64>)> {
+        let (mut q, mut v) =
+            self.initial_state(ic.carrier_angle, ic.rolling.unwrap_or(default_rolling));
+        let n = self.dofs();
+        for (field, offsets, target) in [
+            ("initial.displacement", &ic.displacement, &mut q),
+            ("initial.velocity", &ic.velocity, &mut v),
+        ] {
+            for (i, d) in offsets {
+                if *i >= n || !d.is_finite() {
+                    return Err(crate::Error::out_of_range(
+                        field,
+                        *i as f64,
+                        "coordinate index",
+                        &format!("< {n} with a finite offset"),
+                    ));
+                }
+                target[*i] += d;
+            }
+        }
+        Ok((q, v))
+    }
+
     /// The same screw with every clearance closed (`b_s = b_N = b_g = 0`),
     /// the mean mesh stiffness `k̄_m` in place of `K̃_m(ψ)`, no fault and a
     /// steady axial load: the linear model of the loaded screw whose flanks
@@ -331,16 +386,7 @@ impl StructuralSystem for RollerScrew {
     }
 
     fn dof_name(&self, i: usize) -> String {
-        const BODY: [&str; BODY_DOFS] = [
-            "x_s", "y_s", "z_s", "theta_s", "x_p", "y_p", "theta_p", "x_N", "y_N", "z_N", "theta_N",
-        ];
-        if i < BODY_DOFS {
-            BODY[i].to_string()
-        } else {
-            let k = (i - BODY_DOFS) / ROLLER_DOFS + 1;
-            let name = ["x", "y", "z", "theta"][(i - BODY_DOFS) % ROLLER_DOFS];
-            format!("{name}_c{k}")
-        }
+        coordinate_name(i)
     }
 
     fn mass_matrix(&self) -> DenseMatrix {
@@ -355,7 +401,7 @@ impl StructuralSystem for RollerScrew {
             p.carrier_inertia,
             p.nut_mass,
             p.nut_mass,
-            p.nut_mass,
+            p.nut_mass + p.payload_mass,
             p.nut_inertia,
         ];
         for _ in 0..p.rollers {

@@ -51,6 +51,27 @@ pub struct PittedFlank {
     pub stiffness_loss: f64,
 }
 
+/// Initial state of a run (scenario `[initial]`): a base state and offsets
+/// added to it, coordinate by coordinate.
+///
+/// ```text
+/// (q0, v0) = base(θ_p(0)) + (Δq, Δv)
+/// base: rolling  static deflection under F_a, rigid-body rolling at ω_s (see `RollerScrew::initial_state`)
+///       rest     static deflection under F_a, only the screw turning at ω_s
+/// ```
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct InitialConditions {
+    /// `Some(true)` rolling, `Some(false)` rest, `None` the analysis's own base
+    /// (kinematics: rest, seed §5.1; vibration, clearance sweep, fault: rolling).
+    pub rolling: Option<bool>,
+    /// Carrier angle `θ_p(0)` \[rad\].
+    pub carrier_angle: f64,
+    /// `(coordinate index, Δq)` added to the base positions \[m or rad\].
+    pub displacement: Vec<(usize, f64)>,
+    /// `(coordinate index, Δv)` added to the base velocities \[m/s or rad/s\].
+    pub velocity: Vec<(usize, f64)>,
+}
+
 /// Parameters of the planetary roller screw (seed 002), SI units. Symbols are
 /// the seed's (Section 1 table).
 #[derive(Debug, Clone, PartialEq)]
@@ -95,6 +116,10 @@ pub struct RollerScrewParams {
     pub nut_mass: f64,
     /// Nut inertia `J_N` [kg·m²].
     pub nut_inertia: f64,
+    /// Payload moved axially with the nut `m_L` \[kg\], `≥ 0`: rigidly fixed to
+    /// the nut flange and guided, it adds to the nut's axial mass only
+    /// (`m_N + m_L` on `z_N`; `x_N`, `y_N` keep `m_N`). 0 is the seed's bare nut.
+    pub payload_mass: f64,
     /// Roller mass `m_c` \[kg\].
     pub roller_mass: f64,
     /// Roller inertia `J_c` [kg·m²].
@@ -247,6 +272,7 @@ impl RollerScrewParams {
         ] {
             c.positive(f, v, "kg");
         }
+        c.non_negative("payload_mass", self.payload_mass, "kg");
         for (f, v) in [
             ("screw_inertia", self.screw_inertia),
             ("carrier_inertia", self.carrier_inertia),

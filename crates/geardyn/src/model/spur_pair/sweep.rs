@@ -92,27 +92,127 @@ pub struct SweepPoint {
     pub mesh_frequency_hz: f64,
     /// Pinion speed [rpm].
     pub speed_rpm: f64,
-    /// RMS of the DTE about its mean over the measured cycles [m].
+    /// RMS of the DTE about its mean over the measured cycles,
+    /// `sqrt(⟨q²⟩ − ⟨q⟩²)` with the time averages `⟨·⟩ = (1/T)∫ · dt` integrated
+    /// by the integrator along the run (quadrature states) [m].
     pub dte_rms: f64,
-    /// Half peak-to-peak DTE [m].
+    /// Half peak-to-peak DTE `(q_max − q_min)/2`, the extrema located at the
+    /// zeros of `q'` (events on the dense output or the Hermite interpolant) [m].
     pub dte_amplitude: f64,
-    /// Mean DTE [m].
+    /// Mean DTE `⟨q⟩` [m].
     pub dte_mean: f64,
     /// Largest |DTE| [m].
     pub dte_peak: f64,
-    /// Fraction of measured samples with the teeth apart or on the back flank [-].
+    /// Fraction of the measured time with the drive flank out of contact
+    /// (`q ≤ b`: teeth apart or on the back flank), from the located crossing
+    /// times of `q = b` [-].
     pub contact_loss_fraction: f64,
 }
 
+/// The dimensionless pair with the sweep's measurement channels:
+/// ```text
+/// state      [x̄, x̄', I₁, I₂],   I₁' = x̄ − x̄_r,   I₂' = (x̄ − x̄_r)²      (x̄_r: the static deflection)
+/// switching  [x̄ − b̄, x̄ + b̄, x̄']                                        contact surfaces, then the extrema
+/// ```
+/// The quadrature states give the mean and RMS as integrals over the
+/// measured window (no endpoint bias of a sampled average); the velocity
+/// zero locates the extrema; `x̄ − b̄` the instants the drive flank leaves and
+/// regains contact. They leave `x̄, x̄'` unchanged: the fixed-step methods
+/// advance them exactly as on the bare model.
+struct Measured<'a> {
+    model: &'a SpurPairDimensionless,
+    reference: f64,
+}
+
+impl crate::system::OdeSystem for Measured<'_> {
+    fn dimension(&self) -> usize {
+        4
+    }
+    #[inline]
+    fn rhs(&self, tau: f64, x: &[f64], d: &mut [f64]) {
+        self.model.rhs(tau, &x[..2], &mut d[..2]);
+        let y = x[0] - self.reference;
+        d[2] = y;
+        d[3] = y * y;
+    }
+    fn state_name(&self, i: usize) -> String {
+        ["x", "dx", "integral_x", "integral_x2"][i].into()
+    }
+    fn switching_count(&self) -> usize {
+        3
+    }
+    fn switching_functions(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        let b = self.model.backlash.half_clearance;
+        g[0] = x[0] - b;
+        g[1] = x[0] + b;
+        g[2] = x[1];
+    }
+}
+
+/// Index of the drive-flank switching function `x̄ − b̄`.
+const DRIVE_FLANK: usize = 0;
+/// Index of the velocity switching function `x̄'` (extrema).
+const EXTREMUM: usize = 2;
+
+/// Statistics of the measured window from the samples (window ends,
+/// quadrature states) and the located events (extrema, contact changes).
 struct Stats {
     backlash: f64,
-    n: usize,
-    sum: f64,
-    sum2: f64,
+    t_measure: f64,
+    started: bool,
+    t_first: f64,
+    t_last: f64,
+    integrals_first: [f64; 2],
+    integrals_last: [f64; 2],
     min: f64,
     max: f64,
-    lost: usize,
-    t_measure: f64,
+    lost: bool,
+    lost_since: f64,
+    lost_time: f64,
+}
+
+impl Stats {
+    fn new(backlash: f64, t_measure: f64) -> Self {
+        Stats {
+            backlash,
+            t_measure,
+            started: false,
+            t_first: 0.0,
+            t_last: 0.0,
+            integrals_first: [0.0; 2],
+            integrals_last: [0.0; 2],
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            lost: false,
+            lost_since: 0.0,
+            lost_time: 0.0,
+        }
+    }
+
+    fn extremum(&mut self, x: f64) {
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+    }
+
+    /// `(mean − x̄_r, variance, min, max, contact-loss time fraction)` of the window.
+    fn finish(&self) -> (f64, f64, f64, f64, f64) {
+        let span = (self.t_last - self.t_first).max(f64::MIN_POSITIVE);
+        let mean = (self.integrals_last[0] - self.integrals_first[0]) / span;
+        let square = (self.integrals_last[1] - self.integrals_first[1]) / span;
+        let lost = self.lost_time
+            + if self.lost {
+                self.t_last - self.lost_since
+            } else {
+                0.0
+            };
+        (
+            mean,
+            (square - mean * mean).max(0.0),
+            self.min,
+            self.max,
+            (lost / span).clamp(0.0, 1.0),
+        )
+    }
 }
 
 impl Observer for Stats {
@@ -121,13 +221,38 @@ impl Observer for Stats {
             return;
         }
         let x = out[0];
-        self.n += 1;
-        self.sum += x;
-        self.sum2 += x * x;
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
-        if x <= self.backlash {
-            self.lost += 1;
+        if !self.started {
+            self.started = true;
+            self.t_first = t;
+            self.integrals_first = [out[2], out[3]];
+            self.lost = x <= self.backlash;
+            self.lost_since = t;
+        }
+        self.t_last = t;
+        self.integrals_last = [out[2], out[3]];
+        self.extremum(x);
+    }
+
+    fn wants_events(&self) -> bool {
+        true
+    }
+
+    fn event(&mut self, t: f64, index: usize, state: &[f64]) {
+        if !self.started {
+            return;
+        }
+        match index {
+            EXTREMUM => self.extremum(state[0]),
+            DRIVE_FLANK => {
+                let lost = state[0] <= self.backlash;
+                if lost && !self.lost {
+                    self.lost_since = t;
+                } else if !lost && self.lost {
+                    self.lost_time += t - self.lost_since;
+                }
+                self.lost = lost;
+            }
+            _ => {}
         }
     }
 }
@@ -166,26 +291,22 @@ fn run_point(
     s: &SweepSettings,
     method: &Method,
     state: &mut [f64],
-    backlash: f64,
+    reference: f64,
 ) -> Result<(f64, f64, f64, f64, f64)> {
     let cycle = TAU / model.frequency_ratio;
     let t_measure = cycle * s.transient_cycles as f64;
     let t_end = t_measure + cycle * s.measured_cycles as f64;
     let sample = cycle / 32.0;
-    let mut stats = Stats {
-        backlash,
-        n: 0,
-        sum: 0.0,
-        sum2: 0.0,
-        min: f64::INFINITY,
-        max: f64::NEG_INFINITY,
-        lost: 0,
-        t_measure: t_measure - 1e-9 * cycle,
-    };
+    let mut stats = Stats::new(
+        model.backlash.half_clearance,
+        t_measure - 1e-9 * cycle,
+    );
+    let system = Measured { model, reference };
+    let x0 = [state[0], state[1], 0.0, 0.0];
     let out = integrate(
-        model,
+        &system,
         method,
-        state,
+        &x0,
         &Span::new(0.0, t_end, sample),
         &mut stats,
     )?;
@@ -195,17 +316,15 @@ fn run_point(
             out.status,
         ));
     }
-    state.copy_from_slice(&out.state);
-    let n = stats.n.max(1) as f64;
-    let mean = stats.sum / n;
-    let rms = (stats.sum2 / n - mean * mean).max(0.0).sqrt();
-    let peak = stats.max.abs().max(stats.min.abs());
+    state.copy_from_slice(&out.state[..2]);
+    let (mean, variance, min, max, lost) = stats.finish();
+    let peak = max.abs().max(min.abs());
     Ok((
-        rms,
-        0.5 * (stats.max - stats.min),
-        mean,
+        variance.sqrt(),
+        0.5 * (max - min),
+        mean + reference,
         peak,
-        stats.lost as f64 / n,
+        lost,
     ))
 }
 
@@ -316,7 +435,8 @@ pub fn frequency_sweep(
         .collect();
     let branch = |direction: SweepDirection| -> Result<Vec<SweepPoint>> {
         // Start at the static deflection with zero velocity.
-        let mut state = [model.static_deflection() / scale, 0.0];
+        let reference = model.static_deflection() / scale;
+        let mut state = [reference, 0.0];
         let order: Vec<f64> = match direction {
             SweepDirection::Up => ratios.clone(),
             SweepDirection::Down => ratios.iter().rev().copied().collect(),
@@ -326,8 +446,7 @@ pub fn frequency_sweep(
             let mut m = base.clone();
             m.frequency_ratio = ratio;
             let pm = point_method(method, TAU / ratio, settings, wn, scale)?;
-            let (rms, amp, mean, peak, lost) =
-                run_point(&m, settings, &pm, &mut state, base.backlash.half_clearance)?;
+            let (rms, amp, mean, peak, lost) = run_point(&m, settings, &pm, &mut state, reference)?;
             let mesh_hz = ratio * wn / TAU;
             points.push(SweepPoint {
                 direction,
@@ -355,4 +474,179 @@ pub fn frequency_sweep(
         jumps: jumps(&all),
         points: all,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::spur_pair::{SpurPair, SpurPairParams};
+
+    /// A pair that never leaves the drive flank: constant stiffness, the
+    /// example's 20 N·m (static margin F_m/k_m = 1.89 µm beyond b = 10 µm)
+    /// and a 0.05 µm transmission error, whose largest response (Ω = 1,
+    /// ē/(2ζ) = 0.05 b = 0.5 µm) stays below the margin.
+    fn linear_pair() -> SpurPair {
+        SpurPair::new(SpurPairParams {
+            mesh_stiffness_amplitude: 0.0,
+            transmission_error: 0.05e-6,
+            ..SpurPairParams::example()
+        })
+        .unwrap()
+    }
+
+    /// Closed form of the linear branch (reference::analytic::ForcedOscillator
+    /// with m = 1, c = 2ζ, k = 1, F0 = ē Ω², dimensionless): in contact,
+    /// `y = x̄ − 1 − F̄_m` obeys `y'' + 2ζ y' + y = ē Ω² sin(Ω τ + φ_e)`, so
+    /// ```text
+    /// X = ē Ω² / sqrt((1 − Ω²)² + (2ζΩ)²),   RMS = X/√2,   mean = F_m/k_m + b
+    /// ```
+    fn linear_amplitude(model: &SpurPair, ratio: f64) -> f64 {
+        let d = model.dimensionless();
+        let zeta = d.damping_ratio;
+        let f0 = d.error_amplitude * ratio * ratio;
+        f0 / ((1.0 - ratio * ratio).powi(2) + (2.0 * zeta * ratio).powi(2)).sqrt()
+            * model.length_scale()
+    }
+
+    fn settings(steps_per_cycle: usize) -> SweepSettings {
+        SweepSettings {
+            frequency_ratio_start: 0.4,
+            frequency_ratio_end: 1.6,
+            points: 7,
+            transient_cycles: 150,
+            measured_cycles: 20,
+            steps_per_cycle,
+        }
+    }
+
+    /// Issue 13 item 7: on the no-impact branch the located extrema, the
+    /// quadrature RMS and mean match the linear closed form to 1e-6 (before:
+    /// amplitudes from 32 samples per cycle, up to 1 − cos(π/32) = 0.48 % low;
+    /// RMS with an endpoint bias of about 1/(64 · measured cycles)).
+    #[test]
+    fn no_impact_branch_matches_the_linear_closed_form() {
+        let model = linear_pair();
+        let methods = [
+            // RK4's own steady-state amplitude error is ~(ω h)⁴/120 relative,
+            // amplified near resonance by 1/(2ζ): 256 steps per cycle keep it below 1e-7.
+            ("rk4", Method::Rk4 { step: 1.0 }, settings(256)),
+            (
+                "dopri",
+                Method::DormandPrince(DormandPrince {
+                    rtol: 1e-11,
+                    atol: 1e-17,
+                    ..DormandPrince::default()
+                }),
+                settings(128),
+            ),
+        ];
+        let mean_ref = model.static_deflection();
+        for (name, method, s) in methods {
+            let r = frequency_sweep(&model, &s, &method).unwrap();
+            let mut worst: f64 = 0.0;
+            for p in &r.points {
+                assert_eq!(p.contact_loss_fraction, 0.0, "{name}: contact lost");
+                let x = linear_amplitude(&model, p.frequency_ratio);
+                let e_amp = p.dte_amplitude / x - 1.0;
+                let e_rms = p.dte_rms / (x / 2f64.sqrt()) - 1.0;
+                let e_mean = p.dte_mean / mean_ref - 1.0;
+                eprintln!(
+                    "{name} Ω = {:.2}: amplitude {e_amp:+.2e}, rms {e_rms:+.2e}, mean {e_mean:+.2e}",
+                    p.frequency_ratio
+                );
+                worst = worst.max(e_amp.abs()).max(e_rms.abs());
+                assert!(e_mean.abs() < 1e-6, "{name}: mean {e_mean}");
+            }
+            assert!(worst < 1e-6, "{name}: worst relative error {worst:e}");
+        }
+    }
+
+    /// The contact-loss time fraction from the located crossings of `q = b`
+    /// equals the fraction of a 4096-samples-per-cycle run of the same RK4
+    /// trajectory to the sampling resolution, where 32 samples per cycle (the
+    /// old estimate) miss a brief loss.
+    #[test]
+    fn contact_loss_fraction_comes_from_the_crossing_times() {
+        // Transmission error large enough that the linear response at Ω = 0.97
+        // (ē Ω²/sqrt((1 − Ω²)² + (2ζΩ)²) = 0.206 b, ē = 0.025) just exceeds the
+        // 0.189 b static margin: the drive flank opens briefly each cycle.
+        let model = SpurPair::new(SpurPairParams {
+            mesh_stiffness_amplitude: 0.0,
+            transmission_error: 0.25e-6,
+            ..SpurPairParams::example()
+        })
+        .unwrap();
+        let mut d = model.dimensionless();
+        d.frequency_ratio = 0.97;
+        let s = SweepSettings {
+            transient_cycles: 300,
+            measured_cycles: 10,
+            ..settings(128)
+        };
+        let cycle = TAU / d.frequency_ratio;
+        let method = point_method(&Method::Rk4 { step: 1.0 }, cycle, &s, 1.0, 1.0).unwrap();
+        let reference = model.static_deflection() / model.length_scale();
+        let mut state = [reference, 0.0];
+        let (_, _, _, _, lost) = run_point(&d, &s, &method, &mut state, reference).unwrap();
+        // The same trajectory sampled densely (RK4 steps do not depend on the sampling).
+        struct Count {
+            b: f64,
+            from: f64,
+            lost: usize,
+            n: usize,
+        }
+        impl Observer for Count {
+            fn observe(&mut self, t: f64, out: &[f64]) {
+                if t >= self.from {
+                    self.n += 1;
+                    self.lost += usize::from(out[0] <= self.b);
+                }
+            }
+        }
+        let t_measure = cycle * s.transient_cycles as f64;
+        let t_end = t_measure + cycle * s.measured_cycles as f64;
+        let sampled = |per_cycle: f64| {
+            let mut c = Count {
+                b: d.backlash.half_clearance,
+                from: t_measure - 1e-9 * cycle,
+                lost: 0,
+                n: 0,
+            };
+            integrate(
+                &d,
+                &method,
+                &[reference, 0.0],
+                &Span::new(0.0, t_end, cycle / per_cycle),
+                &mut c,
+            )
+            .unwrap();
+            c.lost as f64 / c.n as f64
+        };
+        let (fine, coarse) = (sampled(4096.0), sampled(32.0));
+        eprintln!("contact loss: events {lost:.6}, 4096/cycle {fine:.6}, 32/cycle {coarse:.6}");
+        assert!(lost > 0.0 && lost < 0.2, "{lost}");
+        assert!((lost - fine).abs() < 2.0 / 4096.0, "{lost} vs {fine}");
+    }
+
+    /// The event hook leaves an RK4 run bit-identical: the measured system's
+    /// `x, x'` equal the bare model's, step for step.
+    #[test]
+    fn measurement_channels_do_not_change_the_trajectory() {
+        let model = linear_pair();
+        let d = model.dimensionless();
+        let reference = model.static_deflection() / model.length_scale();
+        let m = Measured {
+            model: &d,
+            reference,
+        };
+        let span = Span::new(0.0, 50.0, 0.37);
+        let method = Method::Rk4 { step: 0.05 };
+        let mut a = crate::integrate::Recorder::new(vec!["x".into(), "dx".into()], 0);
+        let mut b = Stats::new(d.backlash.half_clearance, 0.0);
+        let bare = integrate(&d, &method, &[reference + 0.01, 0.0], &span, &mut a).unwrap();
+        let measured = integrate(&m, &method, &[reference + 0.01, 0.0, 0.0, 0.0], &span, &mut b)
+            .unwrap();
+        assert_eq!(bare.state[0].to_bits(), measured.state[0].to_bits());
+        assert_eq!(bare.state[1].to_bits(), measured.state[1].to_bits());
+    }
 }
