@@ -146,6 +146,14 @@ fn roller_screw(out: &Path) -> Result<Written> {
         c::write_fault(&sub(out, "roller-screw/fault")?, &r.fault)?,
     );
     c::write_modes(&sub(out, "roller-screw/modes")?, &r.modes)?;
+    c::write_axial_readings(&sub(out, "roller-screw/axial-readings")?, &r.axial_readings)?;
+    put(
+        "clearance-sweep-consistent",
+        c::write_clearance_sweep(
+            &sub(out, "roller-screw/clearance-sweep-consistent")?,
+            &r.clearance_sweep_consistent,
+        )?,
+    );
     Ok(Written {
         section,
         figures: figs,

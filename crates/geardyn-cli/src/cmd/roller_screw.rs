@@ -1,4 +1,4 @@
-//! `geardyn roller-screw <kinematics|vibration|clearance-sweep|fault|modes>` and
+//! `geardyn roller-screw <kinematics|vibration|clearance-sweep|fault|modes|axial-readings>` and
 //! `geardyn mesh-stiffness` (seed 002).
 use crate::common::{info, lib_error, load_params, out_dir, CommonArgs};
 use crate::output::{emit_json, write_result};
@@ -43,6 +43,11 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
+    /// Axial modes [Hz] of the loaded screw under each payload reading (bare nut, 100 N as the payload's weight) and per-roller thread stiffness [N/m] (given, series, equal sharing, load distribution; secant and tangent).
+    AxialReadings {
+        #[command(flatten)]
+        common: CommonArgs,
+    },
 }
 
 /// `geardyn mesh-stiffness`: potential-energy mesh stiffness [N/m] of the roller–ring
@@ -76,13 +81,29 @@ macro_rules! analysis {
 /// Runs a roller-screw analysis.
 pub fn run(cmd: Command) -> Result<()> {
     match cmd {
-        Command::Kinematics { common } => analysis!(common, an::kinematics, write_kinematics),
+        Command::Kinematics { common } => {
+            let (s, label, dir) = load(&common)?;
+            let r = an::kinematics(&s).map_err(lib_error(&label))?;
+            for line in kinematics_summary(&r) {
+                info(line);
+            }
+            if let Some(d) = &dir {
+                write_kinematics(d, &r)?;
+                info(format!("wrote {}", d.display()));
+            }
+            if common.json {
+                emit_json(&r)?;
+            }
+        }
         Command::Vibration { common } => analysis!(common, an::vibration, write_vibration),
         Command::ClearanceSweep { common } => {
             analysis!(common, an::clearance_sweep, write_clearance_sweep)
         }
         Command::Fault { common } => analysis!(common, an::fault, write_fault),
         Command::Modes { common } => analysis!(common, an::modes, write_modes),
+        Command::AxialReadings { common } => {
+            analysis!(common, an::axial_readings, write_axial_readings)
+        }
     }
     Ok(())
 }
@@ -93,10 +114,39 @@ pub fn run_mesh_stiffness(args: MeshStiffnessArgs) -> Result<()> {
     Ok(())
 }
 
+/// `axial_readings.csv` and `summary.json`.
+pub fn write_axial_readings(dir: &Path, r: &an::AxialReadingsResult) -> Result<Vec<Figure>> {
+    write_result(dir, r)?;
+    Ok(vec![])
+}
+
 /// `modes.csv` and `summary.json`.
 pub fn write_modes(dir: &Path, r: &ScrewModes) -> Result<Vec<Figure>> {
     write_result(dir, r)?;
     Ok(vec![])
+}
+
+/// The kinematics in words (standard error): velocity ratio, roller spin and
+/// lead, geometric and simulated per friction case.
+pub fn kinematics_summary(r: &KinematicsResult) -> Vec<String> {
+    let mut lines = vec![format!(
+        "rigid body: velocity ratio {:.5}, roller spin {:.4} turns per screw turn (relative to the carrier, opposite sense), lead {:.4} mm",
+        r.geometric_ratio,
+        r.roller_spin_per_screw_turn,
+        r.lead * 1e3
+    )];
+    for c in &r.cases {
+        lines.push(format!(
+            "c_sc = {} N·s/m: velocity ratio {:.5} ({:+.3} %), roller spin {:.4}, lead {:.4} mm, settling {:.3} ms",
+            c.viscous_friction,
+            c.steady_ratio,
+            100.0 * c.ratio_error,
+            c.roller_spin_per_screw_turn,
+            c.lead * 1e3,
+            c.settling_time * 1e3
+        ));
+    }
+    lines
 }
 
 /// `kinematics.csv`, `summary.json`, `velocity_ratio.png`.

@@ -6,7 +6,11 @@ use crate::model::roller_screw::analysis::{
     ScrewModes, Signature, VibrationResult,
 };
 use crate::model::roller_screw::RollerScrew;
-use crate::scenario::roller_screw::RollerScrewScenario;
+use crate::scenario::roller_screw::{
+    Payload, PayloadReading, RollerScrewScenario, ThreadLinearisationChoice, ThreadStiffnessModel,
+    ThreadStiffnessSection,
+};
+use crate::stiffness::thread_load::SupportSide;
 use crate::stiffness::mesh_energy::GearPair;
 use crate::stiffness::thread::ThreadStiffnessReport;
 use crate::stiffness::thread_load::ThreadLoadDistribution;
@@ -292,5 +296,160 @@ pub fn mesh_stiffness(s: &RollerScrewScenario) -> Result<MeshStiffnessResult> {
             ("time_s", time),
             ("mesh_stiffness", k),
         ]),
+    })
+}
+
+/// One reading of the nut's axial dynamics (issue 13 item 5): which mass the
+/// nut drives and where the per-roller thread stiffness comes from, with the
+/// axial modes of the loaded screw it gives.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AxialReading {
+    /// Short name, `<payload>/<thread stiffness>[/<linearisation>]`.
+    pub name: String,
+    /// `[payload] reading` (`none`, `weight`, `given`).
+    pub payload: PayloadReading,
+    /// Payload mass on `z_N` `m_L` \[kg\].
+    pub payload_mass: f64,
+    /// `[thread_stiffness] model`.
+    pub thread_model: ThreadStiffnessModel,
+    /// `[thread_stiffness] linearisation`.
+    pub linearisation: ThreadLinearisationChoice,
+    /// Screw–roller stiffness per roller `K_sca` [N/m].
+    pub screw_thread_stiffness: f64,
+    /// Roller–nut stiffness per roller `K_Nca` [N/m].
+    pub nut_thread_stiffness: f64,
+    /// Screw-to-nut axial stiffness of the `n_r` rollers in parallel,
+    /// `n_r (1/K_sca + 1/K_Nca)⁻¹` [N/m].
+    pub screw_to_nut_stiffness: f64,
+    /// Damped frequency of the lowest mode dominated by `z_N` (nut axial) [Hz].
+    pub nut_axial_mode_hz: f64,
+    /// Damped frequency of the lowest mode dominated by `z_s` (screw axial) [Hz].
+    pub screw_axial_mode_hz: f64,
+    /// Damped frequency of the lowest mode with more than half its kinetic
+    /// energy in the axial coordinates [Hz].
+    pub lowest_axial_mode_hz: f64,
+}
+
+/// Every reading of item 5 on one scenario (its `[payload]` and
+/// `[thread_stiffness]` sections replaced reading by reading).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AxialReadingsResult {
+    /// Axial load the modes and the thread stiffness are evaluated at \[N\].
+    pub axial_load: f64,
+    /// The readings, bare nut first.
+    pub readings: Vec<AxialReading>,
+}
+
+impl Tables for AxialReadingsResult {
+    fn tables(&self) -> Vec<(String, Table)> {
+        let r = &self.readings;
+        let col = |f: fn(&AxialReading) -> f64| r.iter().map(f).collect::<Vec<f64>>();
+        vec![(
+            "axial_readings".into(),
+            columns(vec![
+                ("payload_mass", col(|x| x.payload_mass)),
+                ("screw_thread_stiffness", col(|x| x.screw_thread_stiffness)),
+                ("nut_thread_stiffness", col(|x| x.nut_thread_stiffness)),
+                ("screw_to_nut_stiffness", col(|x| x.screw_to_nut_stiffness)),
+                ("nut_axial_mode_hz", col(|x| x.nut_axial_mode_hz)),
+                ("screw_axial_mode_hz", col(|x| x.screw_axial_mode_hz)),
+                ("lowest_axial_mode_hz", col(|x| x.lowest_axial_mode_hz)),
+            ]),
+        )]
+    }
+}
+
+/// The file spelling of a unit enum (`"weight"`, `"load-distribution"`, …).
+fn file_name<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// `s` with `[payload]` and `[thread_stiffness]` set to one reading.
+pub fn with_reading(
+    s: &RollerScrewScenario,
+    payload: PayloadReading,
+    thread_model: ThreadStiffnessModel,
+    linearisation: ThreadLinearisationChoice,
+) -> RollerScrewScenario {
+    let mut r = s.clone();
+    let mut p = r.payload.clone().unwrap_or(Payload {
+        reading: PayloadReading::None,
+        mass: 0.0,
+        gravity: 9.80665,
+    });
+    p.reading = payload;
+    r.payload = Some(p);
+    let mut t = r.thread_stiffness.clone().unwrap_or(ThreadStiffnessSection {
+        model: ThreadStiffnessModel::Given,
+        linearisation: ThreadLinearisationChoice::Secant,
+        support: SupportSide::Opposite,
+        load: None,
+    });
+    t.model = thread_model;
+    t.linearisation = linearisation;
+    r.thread_stiffness = Some(t);
+    r
+}
+
+/// The axial modes of the loaded screw under each reading of item 5:
+/// payload `none` (bare nut, seed as printed) or `weight` (`m_L = |F_a|/g`,
+/// the 100 N as the payload's weight), times the thread stiffness `given`
+/// (`[contact]`), `series` (seed literal), `equal-sharing` and
+/// `load-distribution` (bar–spring model), secant and tangent.
+/// ```text
+/// K_axial = n_r (1/K_sca + 1/K_Nca)⁻¹,   f ≈ sqrt(K_axial / (m_N + m_L)) / 2π  (nut on rigid screw)
+/// ```
+/// The frequencies are the modes of the full linearised model
+/// ([`analysis::modes`]), not this estimate.
+pub fn axial_readings(s: &RollerScrewScenario) -> Result<AxialReadingsResult> {
+    s.validate_run()?;
+    use ThreadLinearisationChoice as L;
+    use ThreadStiffnessModel as T;
+    let thread = [
+        (T::Given, L::Secant),
+        (T::Series, L::Secant),
+        (T::EqualSharing, L::Secant),
+        (T::EqualSharing, L::Tangent),
+        (T::LoadDistribution, L::Secant),
+        (T::LoadDistribution, L::Tangent),
+    ];
+    let mut readings = Vec::new();
+    for payload in [PayloadReading::None, PayloadReading::Weight] {
+        for (tm, lin) in thread {
+            let r = with_reading(s, payload, tm, lin);
+            let (ks, kn) = r.thread_stiffness_per_roller()?;
+            let m = analysis::modes(&model(&r)?)?;
+            let first = |pred: &dyn Fn(&analysis::ScrewMode) -> bool| {
+                m.damped
+                    .iter()
+                    .find(|x| pred(x))
+                    .map_or(f64::NAN, |x| x.damped_frequency_hz)
+            };
+            let lin_name = if matches!(tm, T::Given | T::Series) {
+                String::new()
+            } else {
+                format!("/{}", file_name(&lin))
+            };
+            readings.push(AxialReading {
+                name: format!("{}/{}{}", file_name(&payload), file_name(&tm), lin_name),
+                payload,
+                payload_mass: r.payload_mass()?,
+                thread_model: tm,
+                linearisation: lin,
+                screw_thread_stiffness: ks,
+                nut_thread_stiffness: kn,
+                screw_to_nut_stiffness: s.geometry.rollers as f64 / (1.0 / ks + 1.0 / kn),
+                nut_axial_mode_hz: first(&|x| x.dominant_coordinate == "z_N"),
+                screw_axial_mode_hz: first(&|x| x.dominant_coordinate == "z_s"),
+                lowest_axial_mode_hz: first(&|x| x.axial_fraction > 0.5),
+            });
+        }
+    }
+    Ok(AxialReadingsResult {
+        axial_load: s.operation.axial_load,
+        readings,
     })
 }

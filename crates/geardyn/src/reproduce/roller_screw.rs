@@ -1,15 +1,30 @@
 //! Seed 002: the planetary roller screw on its five-start geometry.
 use super::{sig3, Section};
 use crate::analysis::roller_screw::{
-    self as an, ClearanceSweepResult, FaultResult, MeshStiffnessResult,
+    self as an, AxialReadingsResult, ClearanceSweepResult, FaultResult, MeshStiffnessResult,
 };
 use crate::model::roller_screw::analysis::{
     ClearanceCase, KinematicsResult, ScrewModes, VibrationResult,
 };
 use crate::reference::seed_002 as seed;
 use crate::reference::Comparison;
-use crate::scenario::roller_screw::RollerScrewScenario;
+use crate::scenario::roller_screw::{
+    PayloadReading, RollerScrewScenario, ThreadLinearisationChoice, ThreadStiffnessModel,
+};
 use crate::Result;
+
+/// The consistent reading of the nut's axial dynamics (issue 13 item 5,
+/// `docs/models/roller-screw.md`): the 100 N is the weight of the payload the
+/// nut lifts (`m_L = |F_a|/g`), and each roller's thread stiffness is the
+/// tangent stiffness of the bar–spring load distribution at that load.
+pub fn consistent_axial_reading(s: &RollerScrewScenario) -> RollerScrewScenario {
+    an::with_reading(
+        s,
+        PayloadReading::Weight,
+        ThreadStiffnessModel::LoadDistribution,
+        ThreadLinearisationChoice::Tangent,
+    )
+}
 
 /// The results behind the roller-screw section.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +41,10 @@ pub struct RollerScrewResults {
     pub fault: FaultResult,
     /// Modes of the loaded screw.
     pub modes: ScrewModes,
+    /// Axial modes under every payload and thread-stiffness reading (item 5).
+    pub axial_readings: AxialReadingsResult,
+    /// Clearance sweep under [`consistent_axial_reading`].
+    pub clearance_sweep_consistent: ClearanceSweepResult,
 }
 
 /// Every roller-screw analysis on the defaults, with the seed's numbers beside ours.
@@ -38,6 +57,8 @@ pub fn roller_screw() -> Result<(Section, RollerScrewResults)> {
         clearance_sweep: an::clearance_sweep(&s)?,
         fault: an::fault(&s)?,
         modes: an::modes(&s)?,
+        axial_readings: an::axial_readings(&s)?,
+        clearance_sweep_consistent: an::clearance_sweep(&consistent_axial_reading(&s))?,
     };
     let (ms, k, v, c, mo) = (
         &r.mesh_stiffness,
@@ -94,6 +115,72 @@ pub fn roller_screw() -> Result<(Section, RollerScrewResults)> {
         ),
     ];
     let range = |lo: f64, hi: f64| format!("{} … {} m/s²", sig3(lo), sig3(hi));
+    let band = seed::CLEARANCE_TABLE
+        .iter()
+        .map(|r| r.dominant_axial_hz)
+        .collect::<Vec<_>>();
+    let (band_lo, band_hi) = (
+        band.iter().cloned().fold(f64::INFINITY, f64::min),
+        band.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+    );
+    for a in &r.axial_readings.readings {
+        comparisons.push(
+            Comparison::text(
+                format!("lowest axial mode, reading {} (§5.3, issue 13 item 5)", a.name),
+                format!("{band_lo} … {band_hi} Hz (the table's dominant axial lines)"),
+                format!(
+                    "{:.0} Hz (nut {:.0} Hz, screw {:.0} Hz; m_L = {:.3} kg, K_sca {:.3e}, K_Nca {:.3e} N/m per roller)",
+                    a.lowest_axial_mode_hz,
+                    a.nut_axial_mode_hz,
+                    a.screw_axial_mode_hz,
+                    a.payload_mass,
+                    a.screw_thread_stiffness,
+                    a.nut_thread_stiffness
+                ),
+                if a.lowest_axial_mode_hz >= 0.9 * band_lo && a.lowest_axial_mode_hz <= 1.1 * band_hi {
+                    "in the band (±10 %)".to_string()
+                } else {
+                    format!("{:.2}× the band centre", a.lowest_axial_mode_hz / (0.5 * (band_lo + band_hi)))
+                },
+            )
+            .reading(a.name.clone()),
+        );
+    }
+    let consistent = "payload = weight, thread stiffness = load-distribution tangent";
+    for (regime, cases) in [
+        ("steady 100 N", &r.clearance_sweep_consistent.steady.cases),
+        ("reversing 0 ± 100 N, 20 Hz", &r.clearance_sweep_consistent.reversing.cases),
+    ] {
+        for case in cases.iter() {
+            let b = case.half_clearance_um;
+            let Some(seed_row) = seed::CLEARANCE_TABLE
+                .iter()
+                .find(|row| (row.half_clearance_um - b).abs() < 1e-9)
+            else {
+                continue;
+            };
+            comparisons.push(
+                Comparison::numbers(
+                    format!("dominant axial frequency, b = {b} µm, {regime}, payload and load distribution (§5.3)"),
+                    seed_row.dominant_axial_hz,
+                    case.dominant_axial_hz,
+                    "Hz",
+                )
+                .reading(consistent),
+            );
+            if regime.starts_with("reversing") {
+                comparisons.push(
+                    Comparison::numbers(
+                        format!("apparent (mean-crossing) axial frequency, b = {b} µm, {regime}, payload and load distribution (§5.3)"),
+                        seed_row.dominant_axial_hz,
+                        case.apparent_axial_hz,
+                        "Hz",
+                    )
+                    .reading(consistent),
+                );
+            }
+        }
+    }
     for (cases, regime) in [
         (&c.steady.cases, "steady 100 N"),
         (&c.reversing.cases, "reversing 0 ± 100 N, 20 Hz"),

@@ -975,4 +975,63 @@ mod tests {
             "{e}"
         );
     }
+
+    /// Issue 13 item 11: a pitch diameter that disagrees with module × teeth
+    /// (7 mm against 0.5 mm × 13 = 6.5 mm) is refused, naming the field, its
+    /// value and the one it must have; so is a nut circle off d_s + 2 d_c.
+    #[test]
+    fn pitch_diameters_must_agree_with_module_times_teeth() {
+        let mut s = RollerScrewScenario::example();
+        s.geometry.roller_pitch_diameter_mm = 7.0;
+        let e = s.params().unwrap_err().to_string();
+        assert!(e.contains("geometry.roller_pitch_diameter_mm"), "{e}");
+        assert!(e.contains('7') && e.contains("6.5 mm"), "{e}");
+        let mut s = RollerScrewScenario::example();
+        s.geometry.ring_teeth = 64;
+        let e = s.params().unwrap_err().to_string();
+        assert!(e.contains("geometry.nut_pitch_diameter_mm"), "{e}");
+        assert!(e.contains("32 mm"), "{e}");
+        let mut s = RollerScrewScenario::example();
+        s.geometry.screw_pitch_diameter_mm = 20.0;
+        let e = s.params().unwrap_err().to_string();
+        assert!(e.contains("geometry.nut_pitch_diameter_mm"), "{e}");
+        assert!(e.contains("33 mm"), "{e}");
+        assert!(RollerScrewScenario::example().params().is_ok());
+    }
+
+    /// `[payload]`: the weight reading is `|F_a|/g` (100 N / 9.80665 m/s² =
+    /// 10.197 kg), on `z_N` only; bad values name their field.
+    #[test]
+    fn payload_readings() {
+        let mut s = RollerScrewScenario::example();
+        assert_eq!(s.params().unwrap().payload_mass, 0.0);
+        let text = format!("{EXAMPLE_TOML}\n[payload]\nreading = \"weight\"\n");
+        s = from_toml_str(&text, "t.toml").unwrap();
+        let m = s.params().unwrap().payload_mass;
+        assert!((m - 100.0 / 9.80665).abs() < 1e-12, "{m}");
+        let text = format!("{EXAMPLE_TOML}\n[payload]\nreading = \"given\"\nmass = -1.0\n");
+        s = from_toml_str(&text, "t.toml").unwrap();
+        let e = s.params().unwrap_err().to_string();
+        assert!(e.contains("payload.mass"), "{e}");
+    }
+
+    /// `[initial]` names coordinates; an unknown one is refused with the list.
+    #[test]
+    fn initial_conditions_by_coordinate_name() {
+        let text = format!(
+            "{EXAMPLE_TOML}\n[initial]\nbase = \"rest\"\ndisplacement = {{ z_N = 1e-6, theta_c5 = 0.01 }}\n"
+        );
+        let s: RollerScrewScenario = from_toml_str(&text, "t.toml").unwrap();
+        let ic = s.initial_conditions().unwrap().unwrap();
+        assert_eq!(ic.rolling, Some(false));
+        // BTreeMap order: theta_c5 before z_N.
+        assert_eq!(
+            ic.displacement,
+            vec![(BODY_DOFS + 4 * ROLLER_DOFS + 3, 0.01), (9, 1e-6)]
+        );
+        let text = format!("{EXAMPLE_TOML}\n[initial]\nvelocity = {{ z_c6 = 1.0 }}\n");
+        let s: RollerScrewScenario = from_toml_str(&text, "t.toml").unwrap();
+        let e = s.validate_run().unwrap_err().to_string();
+        assert!(e.contains("initial.velocity.z_c6"), "{e}");
+    }
 }

@@ -14,6 +14,7 @@ fn short(duration: f64, settle: f64) -> RunSettings {
         sample_rate_hz: 20_000.0,
         oversample: 10,
         method: Method::Rk4 { step: 1e-6 },
+        initial: None,
     }
 }
 
@@ -93,6 +94,7 @@ fn kinematics_settles_faster_with_more_friction() {
         duration: 0.06,
         method: geardyn::integrate::Method::Rk4 { step: 2e-6 },
         band: 0.02,
+        initial: None,
     };
     let r = analysis::kinematics(&params, &settings).unwrap();
     for c in &r.cases {
@@ -134,60 +136,77 @@ fn roller_ring_mesh_stiffness_is_sane() {
 /// `m_N` (3-DOF chain, `K φ = ω² M φ`, solved by the symmetric eigen-solver).
 /// The full model couples these to the nut and screw rotations through the
 /// lead (`δ_sa` contains `(θ_s − θ_N) L_p/2π`), so 1 % is allowed (measured: 0.1 % and 0.4 %).
+///
+/// The same holds with a payload on the nut (`m_N + m_L` on `z_N`, the 100 N
+/// as the payload's weight, issue 13 item 5) and the per-roller stiffness of
+/// the bar–spring thread-load distribution (tangent).
 #[test]
 fn linearised_axial_modes_match_the_axial_chain() {
-    let params = RollerScrewScenario::example().params().unwrap();
-    let p = params.clone();
-    let model = RollerScrew::new(params).unwrap();
-    let modes = analysis::modes(&model).unwrap();
-    let axial: Vec<f64> = modes
-        .undamped
-        .iter()
-        .filter(|m| m.axial_fraction > 0.9)
-        .map(|m| m.frequency_hz)
-        .collect();
-    let nr = p.rollers as f64;
-    let (k1, k2, k3) = (
-        p.screw_axial_stiffness,
-        nr * p.screw_thread_stiffness,
-        nr * p.nut_thread_stiffness,
+    use geardyn::analysis::roller_screw::with_reading;
+    use geardyn::scenario::roller_screw::{
+        PayloadReading, ThreadLinearisationChoice, ThreadStiffnessModel,
+    };
+    let e = RollerScrewScenario::example();
+    let loaded = with_reading(
+        &e,
+        PayloadReading::Weight,
+        ThreadStiffnessModel::LoadDistribution,
+        ThreadLinearisationChoice::Tangent,
     );
-    #[rustfmt::skip]
-    let k = [
-        k1 + k2, -k2, 0.0,
-        -k2, k2 + k3, -k3,
-        0.0, -k3, k3,
-    ];
-    let m = [
-        p.screw_mass,
-        0.0,
-        0.0,
-        0.0,
-        nr * p.roller_mass,
-        0.0,
-        0.0,
-        0.0,
-        p.nut_mass,
-    ];
-    let chain = geardyn::modal::generalized_eigen(&m, &k, 3).unwrap();
-    eprintln!(
-        "axial modes of the full model {axial:.1?} Hz, chain {:.1?} Hz, max Im/Re {:.2e}",
-        chain.frequencies_hz, modes.max_non_conservative_ratio
-    );
-    assert!(axial.len() >= 2, "two axial modes expected: {axial:?}");
-    // Each of the chain's two lower modes has an axial mode of the full model
-    // within 1 % (nearest match, so a mode missing from the filter cannot shift
-    // the pairing).
-    for g in &chain.frequencies_hz[..2] {
-        let f = axial
+    for (name, scenario) in [("example", e), ("payload + load distribution", loaded)] {
+        let params = scenario.params().unwrap();
+        let p = params.clone();
+        let model = RollerScrew::new(params).unwrap();
+        let modes = analysis::modes(&model).unwrap();
+        let axial: Vec<f64> = modes
+            .undamped
             .iter()
-            .copied()
-            .min_by(|a, b| (a - g).abs().total_cmp(&(b - g).abs()))
-            .unwrap();
-        assert!((f / g - 1.0).abs() < 0.01, "{f} Hz vs chain {g} Hz");
+            .filter(|m| m.axial_fraction > 0.9)
+            .map(|m| m.frequency_hz)
+            .collect();
+        let nr = p.rollers as f64;
+        let (k1, k2, k3) = (
+            p.screw_axial_stiffness,
+            nr * p.screw_thread_stiffness,
+            nr * p.nut_thread_stiffness,
+        );
+        #[rustfmt::skip]
+        let k = [
+            k1 + k2, -k2, 0.0,
+            -k2, k2 + k3, -k3,
+            0.0, -k3, k3,
+        ];
+        let m = [
+            p.screw_mass,
+            0.0,
+            0.0,
+            0.0,
+            nr * p.roller_mass,
+            0.0,
+            0.0,
+            0.0,
+            p.nut_mass + p.payload_mass,
+        ];
+        let chain = geardyn::modal::generalized_eigen(&m, &k, 3).unwrap();
+        eprintln!(
+            "{name}: axial modes of the full model {axial:.1?} Hz, chain {:.1?} Hz, max Im/Re {:.2e}",
+            chain.frequencies_hz, modes.max_non_conservative_ratio
+        );
+        assert!(axial.len() >= 2, "{name}: two axial modes expected: {axial:?}");
+        // Each of the chain's two lower modes has an axial mode of the full model
+        // within 1 % (nearest match, so a mode missing from the filter cannot shift
+        // the pairing).
+        for g in &chain.frequencies_hz[..2] {
+            let f = axial
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - g).abs().total_cmp(&(b - g).abs()))
+                .unwrap();
+            assert!((f / g - 1.0).abs() < 0.01, "{name}: {f} Hz vs chain {g} Hz");
+        }
+        // Every mode of the loaded screw is a real oscillating pair (no flutter).
+        assert!(modes.max_non_conservative_ratio < 1e-6);
     }
-    // Every mode of the loaded screw is a real oscillating pair (no flutter).
-    assert!(modes.max_non_conservative_ratio < 1e-6);
 }
 
 /// docs/models/roller-screw.md: the linearised `K` is not symmetric (the
