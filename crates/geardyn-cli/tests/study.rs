@@ -63,7 +63,16 @@ fn a_study_killed_with_sigkill_resumes_to_the_uninterrupted_table() {
     let study = dir.join("study.toml");
     std::fs::write(&study, STUDY).unwrap();
     let whole = dir.join("whole");
-    let o = geardyn(&["study", "run", s(&study), "-o", s(&whole), "--threads", "1", "--json"]);
+    let o = geardyn(&[
+        "study",
+        "run",
+        s(&study),
+        "-o",
+        s(&whole),
+        "--threads",
+        "1",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(summary["runs"], 48);
@@ -72,7 +81,15 @@ fn a_study_killed_with_sigkill_resumes_to_the_uninterrupted_table() {
     // Start it again elsewhere, kill -9 once a few chunks are saved.
     let killed = dir.join("killed");
     let mut child = bin()
-        .args(["study", "run", s(&study), "-o", s(&killed), "--threads", "1"])
+        .args([
+            "study",
+            "run",
+            s(&study),
+            "-o",
+            s(&killed),
+            "--threads",
+            "1",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -91,7 +108,16 @@ fn a_study_killed_with_sigkill_resumes_to_the_uninterrupted_table() {
     );
 
     // Resume: the finished runs are not recomputed, the table is the same bytes.
-    let o = geardyn(&["study", "run", s(&study), "-o", s(&killed), "--threads", "2", "--json"]);
+    let o = geardyn(&[
+        "study",
+        "run",
+        s(&study),
+        "-o",
+        s(&killed),
+        "--threads",
+        "2",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let resumed: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let reused = resumed["reused_runs"].as_u64().unwrap();
@@ -107,13 +133,31 @@ fn a_study_killed_with_sigkill_resumes_to_the_uninterrupted_table() {
     // Two shards merged give the same bytes too.
     let parts: Vec<PathBuf> = (0..2).map(|i| dir.join(format!("part{i}"))).collect();
     for (i, p) in parts.iter().enumerate() {
-        let o = geardyn(&["study", "run", s(&study), "-o", s(p), "--shard", &format!("{i}/2")]);
+        let o = geardyn(&[
+            "study",
+            "run",
+            s(&study),
+            "-o",
+            s(p),
+            "--shard",
+            &format!("{i}/2"),
+        ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let merged = dir.join("merged");
-    let o = geardyn(&["study", "merge", s(&parts[0]), s(&parts[1]), "-o", s(&merged)]);
+    let o = geardyn(&[
+        "study",
+        "merge",
+        s(&parts[0]),
+        s(&parts[1]),
+        "-o",
+        s(&merged),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(std::fs::read(whole.join("results.parquet")).unwrap() == std::fs::read(merged.join("results.parquet")).unwrap());
+    assert!(
+        std::fs::read(whole.join("results.parquet")).unwrap()
+            == std::fs::read(merged.join("results.parquet")).unwrap()
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -122,17 +166,37 @@ fn bad_studies_exit_2_with_the_file_and_field() {
     let dir = tmp("bad");
     let study = dir.join("bad.toml");
     for (text, needle) in [
-        (STUDY.replace("points = 6", "points = 1"), "vary[0].fields[0].points"),
-        (STUDY.replace("mesh.half_backlash_um", "mesh.half_backlash"), "half_backlash"),
-        (STUDY.replace("[0.0, 20.0]", "[-5.0, 20.0]"), "half_backlash_um"),
+        (
+            STUDY.replace("points = 6", "points = 1"),
+            "vary[0].fields[0].points",
+        ),
+        (
+            STUDY.replace("mesh.half_backlash_um", "mesh.half_backlash"),
+            "half_backlash",
+        ),
+        (
+            STUDY.replace("[0.0, 20.0]", "[-5.0, 20.0]"),
+            "half_backlash_um",
+        ),
     ] {
         std::fs::write(&study, text).unwrap();
         let o = geardyn(&["study", "run", s(&study), "-o", s(&dir.join("out"))]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{needle}: {err}");
-        assert!(err.contains(needle) && err.contains("bad.toml"), "{needle}: {err}");
+        assert!(
+            err.contains(needle) && err.contains("bad.toml"),
+            "{needle}: {err}"
+        );
     }
-    let o = geardyn(&["study", "run", s(&study), "-o", s(&dir.join("out")), "--shard", "3/3"]);
+    let o = geardyn(&[
+        "study",
+        "run",
+        s(&study),
+        "-o",
+        s(&dir.join("out")),
+        "--shard",
+        "3/3",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--shard"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -142,6 +206,10 @@ fn bad_studies_exit_2_with_the_file_and_field() {
 fn the_example_study_is_the_scenario_file() {
     let o = geardyn(&["example", "study"]);
     assert!(o.status.success());
-    let file = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/study.toml")).unwrap();
+    let file = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/study.toml"
+    ))
+    .unwrap();
     assert_eq!(o.stdout, file);
 }

@@ -89,7 +89,10 @@ pub fn run(cmd: Command) -> Result<()> {
             let dir = out_dir(&common)?;
             info(format!(
                 "bifurcation over {} = {} … {}, {} points per branch",
-                s.bifurcation.parameter, s.bifurcation.start, s.bifurcation.end, s.bifurcation.points
+                s.bifurcation.parameter,
+                s.bifurcation.start,
+                s.bifurcation.end,
+                s.bifurcation.points
             ));
             let r = geardyn::study::bifurcation::spur_pair_bifurcation(&s)
                 .map_err(lib_error(&label))?;
@@ -165,17 +168,32 @@ pub fn draw_diagram(
     };
     scatter_plot(
         &dir.join("bifurcation.png"),
-        &format!("{}: bifurcation diagram (Poincaré samples at the mesh period)", labels.title),
+        &format!(
+            "{}: bifurcation diagram (Poincaré samples at the mesh period)",
+            labels.title
+        ),
         &labels.parameter,
         &labels.state,
-        vec![branch_samples(Branch::Up, "up"), branch_samples(Branch::Down, "down")],
+        vec![
+            branch_samples(Branch::Up, "up"),
+            branch_samples(Branch::Down, "down"),
+        ],
         1,
     )?;
     let per_point = |b: Branch, name: &str, f: &dyn Fn(usize) -> f64| {
-        let idx: Vec<usize> = (0..d.points.len()).filter(|i| d.points[*i].branch == b).collect();
-        let mut pairs: Vec<(f64, f64)> = idx.iter().map(|i| (d.points[*i].parameter, f(*i))).collect();
+        let idx: Vec<usize> = (0..d.points.len())
+            .filter(|i| d.points[*i].branch == b)
+            .collect();
+        let mut pairs: Vec<(f64, f64)> = idx
+            .iter()
+            .map(|i| (d.points[*i].parameter, f(*i)))
+            .collect();
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        Series::points(name, pairs.iter().map(|p| p.0).collect(), pairs.iter().map(|p| p.1).collect())
+        Series::points(
+            name,
+            pairs.iter().map(|p| p.0).collect(),
+            pairs.iter().map(|p| p.1).collect(),
+        )
     };
     let lyap = |i: usize| d.points[i].lyapunov.map_or(f64::NAN, |l| l.per_period);
     if d.points.iter().any(|p| p.lyapunov.is_some()) {
@@ -184,7 +202,10 @@ pub fn draw_diagram(
             &format!("{}: largest Lyapunov exponent", labels.title),
             &labels.parameter,
             "λT [1/mesh period] (< 0 periodic, > 0 chaotic)",
-            vec![per_point(Branch::Up, "up", &lyap), per_point(Branch::Down, "down", &lyap)],
+            vec![
+                per_point(Branch::Up, "up", &lyap),
+                per_point(Branch::Down, "down", &lyap),
+            ],
             3,
         )?;
     }
@@ -194,7 +215,10 @@ pub fn draw_diagram(
         &format!("{}: motion", labels.title),
         &labels.parameter,
         "period n (0 quasi-periodic, −1 chaotic)",
-        vec![per_point(Branch::Up, "up", &period), per_point(Branch::Down, "down", &period)],
+        vec![
+            per_point(Branch::Up, "up", &period),
+            per_point(Branch::Down, "down", &period),
+        ],
         3,
     )?;
     let class = |i: usize| {
@@ -208,7 +232,10 @@ pub fn draw_diagram(
         &format!("{}: impact regime", labels.title),
         &labels.parameter,
         "0 no impact, 1 single-sided, 2 double-sided, 3 no contact",
-        vec![per_point(Branch::Up, "up", &class), per_point(Branch::Down, "down", &class)],
+        vec![
+            per_point(Branch::Up, "up", &class),
+            per_point(Branch::Down, "down", &class),
+        ],
         3,
     )
 }
@@ -230,7 +257,11 @@ pub fn poincare_plot(
             .filter(|s| s.branch == b && s.parameter == at)
             .map(plane)
             .collect();
-        Series::points(name, pts.iter().map(|p| p.0).collect(), pts.iter().map(|p| p.1).collect())
+        Series::points(
+            name,
+            pts.iter().map(|p| p.0).collect(),
+            pts.iter().map(|p| p.1).collect(),
+        )
     };
     let label = d
         .points

@@ -10,9 +10,9 @@ use crate::scenario::roller_screw::{
     Payload, PayloadReading, RollerScrewScenario, ThreadLinearisationChoice, ThreadStiffnessModel,
     ThreadStiffnessSection,
 };
-use crate::stiffness::thread_load::SupportSide;
 use crate::stiffness::mesh_energy::GearPair;
 use crate::stiffness::thread::ThreadStiffnessReport;
+use crate::stiffness::thread_load::SupportSide;
 use crate::stiffness::thread_load::ThreadLoadDistribution;
 use crate::table::{columns, Table, Tables};
 use crate::{Error, Result};
@@ -382,12 +382,15 @@ pub fn with_reading(
     });
     p.reading = payload;
     r.payload = Some(p);
-    let mut t = r.thread_stiffness.clone().unwrap_or(ThreadStiffnessSection {
-        model: ThreadStiffnessModel::Given,
-        linearisation: ThreadLinearisationChoice::Secant,
-        support: SupportSide::Opposite,
-        load: None,
-    });
+    let mut t = r
+        .thread_stiffness
+        .clone()
+        .unwrap_or(ThreadStiffnessSection {
+            model: ThreadStiffnessModel::Given,
+            linearisation: ThreadLinearisationChoice::Secant,
+            support: SupportSide::Opposite,
+            load: None,
+        });
     t.model = thread_model;
     t.linearisation = linearisation;
     r.thread_stiffness = Some(t);

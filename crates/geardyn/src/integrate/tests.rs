@@ -307,8 +307,18 @@ fn event_hook_reports_located_crossings() {
         assert!(out.status.is_completed());
         let first: Vec<_> = obs.events.iter().filter(|e| e.1 == 0).collect();
         assert!(first.len() >= 2, "{:?}", obs.events);
-        assert!((first[0].0 - t1).abs() < 1e-8, "{} {:?}", m.name(), first[0]);
-        assert!((first[1].0 - t2).abs() < 1e-8, "{} {:?}", m.name(), first[1]);
+        assert!(
+            (first[0].0 - t1).abs() < 1e-8,
+            "{} {:?}",
+            m.name(),
+            first[0]
+        );
+        assert!(
+            (first[1].0 - t2).abs() < 1e-8,
+            "{} {:?}",
+            m.name(),
+            first[1]
+        );
         assert!(first[0].2 >= 0.1 && first[1].2 <= 0.1);
         assert!(obs.events.windows(2).all(|w| w[0].0 <= w[1].0));
         assert_eq!(obs.events.len() as u64, out.stats.total_events());
@@ -321,7 +331,10 @@ fn event_hook_reports_located_crossings() {
 fn event_location_keeps_fixed_step_runs_bit_identical() {
     let sys = GapOscillator { b: 0.1, k: 400.0 };
     let span = Span::new(0.0, 1.0, 0.003);
-    for m in [Method::Rk4 { step: 7e-4 }, Method::ForwardEuler { step: 1e-4 }] {
+    for m in [
+        Method::Rk4 { step: 7e-4 },
+        Method::ForwardEuler { step: 1e-4 },
+    ] {
         let mut with = Events {
             want: true,
             ..Default::default()

@@ -149,7 +149,10 @@ pub fn roller_screw() -> Result<(Section, RollerScrewResults)> {
     let consistent = "payload = weight, thread stiffness = load-distribution tangent";
     for (regime, cases) in [
         ("steady 100 N", &r.clearance_sweep_consistent.steady.cases),
-        ("reversing 0 ± 100 N, 20 Hz", &r.clearance_sweep_consistent.reversing.cases),
+        (
+            "reversing 0 ± 100 N, 20 Hz",
+            &r.clearance_sweep_consistent.reversing.cases,
+        ),
     ] {
         for case in cases.iter() {
             let b = case.half_clearance_um;

@@ -19,8 +19,8 @@ use crate::stiffness::thread::{
     prs_curvatures, Linearisation as ThreadLinearisation, ThreadBody, ThreadPairParams, ThreadTooth,
 };
 use crate::stiffness::thread_load::{SupportSide, ThreadLoadDistribution, ThreadLoadModel};
-use std::collections::BTreeMap;
 use crate::{Error, Result};
+use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 
 /// The default scenario file (every analysis uses exactly this text when no

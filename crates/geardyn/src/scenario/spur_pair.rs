@@ -150,7 +150,13 @@ impl BifurcationSection {
     /// The dimensionless pair (`model = "dimensionless"`), checked.
     pub fn pair(&self) -> Result<crate::model::spur_pair::SpurPairDimensionless> {
         Checker::new()
-            .within("bifurcation.damping_ratio", self.damping_ratio, "", 0.0, 1.0)
+            .within(
+                "bifurcation.damping_ratio",
+                self.damping_ratio,
+                "",
+                0.0,
+                1.0,
+            )
             .require(
                 (0.0..1.0).contains(&self.stiffness_variation),
                 "bifurcation.stiffness_variation",
@@ -164,10 +170,7 @@ impl BifurcationSection {
             .finish()?;
         Ok(crate::model::spur_pair::SpurPairDimensionless {
             damping_ratio: self.damping_ratio,
-            stiffness: crate::element::MeshStiffness::harmonic(
-                1.0,
-                self.stiffness_variation,
-            )?,
+            stiffness: crate::element::MeshStiffness::harmonic(1.0, self.stiffness_variation)?,
             mean_stiffness: 1.0,
             frequency_ratio: self.frequency_ratio,
             mean_force: self.mean_force,

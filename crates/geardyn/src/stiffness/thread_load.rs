@@ -279,7 +279,8 @@ impl ThreadLoadModel {
         let mut jac = vec![0.0; m * m];
         let (mut r, mut trial, mut r_trial) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
         chain.residual(&y, f, &mut w, &mut r);
-        let scale_u = chain.screw_law.deflection(f / n as f64) + chain.nut_law.deflection(f / n as f64);
+        let scale_u =
+            chain.screw_law.deflection(f / n as f64) + chain.nut_law.deflection(f / n as f64);
         let norm = |r: &[f64]| {
             let mut s: f64 = 0.0;
             for j in 0..2 * n {
@@ -429,7 +430,11 @@ mod tests {
     #[test]
     fn rigid_bars_share_the_load_equally() {
         let mut m = model(2.06e11, SupportSide::Opposite);
-        for b in [&mut m.screw_pair.body_1, &mut m.screw_pair.body_2, &mut m.nut_pair.body_1] {
+        for b in [
+            &mut m.screw_pair.body_1,
+            &mut m.screw_pair.body_2,
+            &mut m.nut_pair.body_1,
+        ] {
             b.section_area *= 1e9;
         }
         m.nut_pair.body_2.section_area *= 1e9;
@@ -444,7 +449,11 @@ mod tests {
             d.equal_sharing_screw_side,
             max_relative = 1e-6
         );
-        assert_relative_eq!(d.nut_side_secant, d.equal_sharing_nut_side, max_relative = 1e-6);
+        assert_relative_eq!(
+            d.nut_side_secant,
+            d.equal_sharing_nut_side,
+            max_relative = 1e-6
+        );
         // Hertz with linear teeth: tangent between 1× and 1.5× the secant.
         assert!(d.screw_side_tangent > d.screw_side_secant);
         assert!(d.screw_side_tangent < 1.5 * d.screw_side_secant);
@@ -497,7 +506,9 @@ mod tests {
         let n = chain.n;
         // Secant spring of each pair at its own solved load: the displacement
         // method with these linear springs must reproduce the same fields.
-        let ks: Vec<f64> = (0..n).map(|j| y[j] / chain.screw_law.deflection(y[j])).collect();
+        let ks: Vec<f64> = (0..n)
+            .map(|j| y[j] / chain.screw_law.deflection(y[j]))
+            .collect();
         let kn: Vec<f64> = (0..n)
             .map(|j| y[n + j] / chain.nut_law.deflection(y[n + j]))
             .collect();
@@ -550,6 +561,9 @@ mod tests {
         ));
         let mut m2 = m;
         m2.nut_pair.engaged_threads = 10;
-        assert!(matches!(m2.distribution(100.0), Err(StiffnessError::Geometry(_))));
+        assert!(matches!(
+            m2.distribution(100.0),
+            Err(StiffnessError::Geometry(_))
+        ));
     }
 }

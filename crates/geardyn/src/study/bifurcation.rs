@@ -176,9 +176,15 @@ fn points_table(points: &[PointSummary], impact: Option<&[Option<ImpactSummary>]
                 .map(|i| impact_code(imp(i).map(|s| s.class)))
                 .collect(),
         ),
-        ("upper_contact_fraction", icol(&|s| s.upper_contact_fraction)),
+        (
+            "upper_contact_fraction",
+            icol(&|s| s.upper_contact_fraction),
+        ),
         ("gap_fraction", icol(&|s| s.gap_fraction)),
-        ("lower_contact_fraction", icol(&|s| s.lower_contact_fraction)),
+        (
+            "lower_contact_fraction",
+            icol(&|s| s.lower_contact_fraction),
+        ),
         (
             "upper_impacts_per_period",
             icol(&|s| s.upper_impacts_per_period),
@@ -383,7 +389,9 @@ pub fn mechanism_bifurcation(
 ) -> Result<MechanismBifurcation> {
     let mut settings = settings.clone();
     settings.parameter = "speed_rpm".into();
-    settings.validate().map_err(|e| e.in_section("bifurcation"))?;
+    settings
+        .validate()
+        .map_err(|e| e.in_section("bifurcation"))?;
     crate::check::Checker::new()
         .positive("bifurcation.start", settings.start, "rpm")
         .require(
@@ -420,7 +428,9 @@ pub fn mechanism_bifurcation(
         .iter()
         .position(|c| *c == "deflection")
         .ok_or_else(|| {
-            Error::mechanism(format!("bifurcation mesh {mesh:?}: it has no deflection output"))
+            Error::mechanism(format!(
+                "bifurcation mesh {mesh:?}: it has no deflection output"
+            ))
         })?;
     let spec = OutputSpec::Element {
         element: id,
@@ -444,7 +454,11 @@ pub fn mechanism_bifurcation(
     let f_max = crate::modal::generalized_eigen(&lin.mass.data, &lin.stiffness.data, n)
         .map(|e| e.frequencies_hz.iter().fold(0.0_f64, |x, y| x.max(*y)))
         .map_err(|e| Error::mechanism(format!("bifurcation: eigen solve: {e}")))?;
-    let x0: Vec<f64> = q_static.iter().copied().chain(zero.iter().copied()).collect();
+    let x0: Vec<f64> = q_static
+        .iter()
+        .copied()
+        .chain(zero.iter().copied())
+        .collect();
     let period_at = |rpm: f64| -> Result<f64> {
         let f = record.phase_rate * rpm / 60.0;
         if !(f > 0.0) {
@@ -452,14 +466,20 @@ pub fn mechanism_bifurcation(
                 "bifurcation.start",
                 rpm,
                 "rpm",
-                &format!("a speed with a positive mesh frequency of {mesh} (phase rate {})", record.phase_rate),
+                &format!(
+                    "a speed with a positive mesh frequency of {mesh} (phase rate {})",
+                    record.phase_rate
+                ),
             ));
         }
         Ok(1.0 / f)
     };
     let build = |rpm: f64| -> Result<(NumericalJacobian<FirstOrder<Assembly>>, f64)> {
         let m = file.build_with(rpm, None)?;
-        Ok((NumericalJacobian(FirstOrder::new(m.assembly)?), period_at(rpm)?))
+        Ok((
+            NumericalJacobian(FirstOrder::new(m.assembly)?),
+            period_at(rpm)?,
+        ))
     };
     let diagram = bifurcation_diagram(build, &x0, None, &settings)?;
     let mut points = Vec::with_capacity(diagram.points.len());

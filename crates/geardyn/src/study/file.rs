@@ -241,14 +241,17 @@ impl StudyFile {
         let mut runs: usize = 1;
         for (g, group) in self.vary.iter().enumerate() {
             let n = group.validate(g)?;
-            runs = runs.checked_mul(n).filter(|r| *r <= MAX_RUNS).ok_or_else(|| {
-                Error::out_of_range(
-                    &format!("vary[{g}]"),
-                    n as f64,
-                    "points",
-                    &format!("a product of group sizes <= {MAX_RUNS} runs"),
-                )
-            })?;
+            runs = runs
+                .checked_mul(n)
+                .filter(|r| *r <= MAX_RUNS)
+                .ok_or_else(|| {
+                    Error::out_of_range(
+                        &format!("vary[{g}]"),
+                        n as f64,
+                        "points",
+                        &format!("a product of group sizes <= {MAX_RUNS} runs"),
+                    )
+                })?;
         }
         let mut names: Vec<String> = FIXED_COLUMNS.iter().map(|s| s.to_string()).collect();
         let mut add = |name: String, at: String| -> Result<()> {

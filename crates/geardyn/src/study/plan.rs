@@ -108,7 +108,9 @@ impl Plan {
             None => Scenario::example(&s.model),
         }
         .map_err(|e| match e {
-            Error::Unsupported { value, expected, .. } => in_study(Error::Unsupported {
+            Error::Unsupported {
+                value, expected, ..
+            } => in_study(Error::Unsupported {
                 field: "study.model".into(),
                 value,
                 expected,
@@ -419,12 +421,8 @@ path = "dynamic_factor"
     fn groups_are_zipped_inside_and_crossed_outside_last_fastest() {
         let p = Plan::from_text(GRID, "g.toml", None).unwrap();
         assert_eq!(p.runs(), 9);
-        let f = |r: usize| -> Vec<f64> {
-            p.values(r)
-                .iter()
-                .map(|v| v.as_float().unwrap())
-                .collect()
-        };
+        let f =
+            |r: usize| -> Vec<f64> { p.values(r).iter().map(|v| v.as_float().unwrap()).collect() };
         // run 4 = group 0 point 1, group 1 point 1; log midpoint of [1, 100] is 10.
         assert_eq!(f(0), vec![0.0, 1.0, 1.0]);
         assert_eq!(f(2)[2], 100.0);
@@ -433,10 +431,7 @@ path = "dynamic_factor"
         assert!((r4[2] - 10.0).abs() < 1e-12, "{r4:?}");
         assert_eq!(f(8), vec![10.0, 3.0, 100.0]);
         let s = p.scenario(4).unwrap();
-        assert_eq!(
-            s.document["mesh"]["half_backlash_um"].as_float(),
-            Some(5.0)
-        );
+        assert_eq!(s.document["mesh"]["half_backlash_um"].as_float(), Some(5.0));
         assert!(p.scenario(9).is_err());
     }
 
@@ -497,28 +492,55 @@ fields = [{ path = "mesh.damping_ratio", uniform = [0.0, 1.0] }]
             .map(|r| p.values(r)[0].as_float().unwrap())
             .sum::<f64>()
             / 4000.0;
-        assert!((mean - 0.5).abs() < 5.0 * (1.0 / 12.0 / 4000.0_f64).sqrt(), "{mean}");
+        assert!(
+            (mean - 0.5).abs() < 5.0 * (1.0 / 12.0 / 4000.0_f64).sqrt(),
+            "{mean}"
+        );
         assert_ne!(p.run_seed(0), p.run_seed(1));
     }
 
     #[test]
     fn bad_studies_name_the_field() {
         let cases = [
-            (GRID.replace("points = 3 },\n]", "points = 4 },\n]"), "vary[0].fields[1]"),
+            (
+                GRID.replace("points = 3 },\n]", "points = 4 },\n]"),
+                "vary[0].fields[1]",
+            ),
             (GRID.replace("\"time\"", "\"nope\""), "study.analysis"),
             (GRID.replace("\"spur-pair\"", "\"gearbox\""), "study.model"),
-            (GRID.replace("log = [1.0, 100.0]", "log = [0.0, 100.0]"), "vary[1].fields[0].log[0]"),
-            (GRID.replace("mesh.half_backlash_um", "mesh.half_backlash"), "half_backlash"),
-            (GRID.replace("[0.0, 5.0, 10.0]", "[-1.0, 5.0, 10.0]"), "half_backlash_um"),
-            (GRID.replace("seed = 7", "seed = 7\nchunk_runs = 0"), "study.chunk_runs"),
-            (GRID.replace("path = \"dynamic_factor\"", "path = \"dynamic_factor\"\nname = \"status\""), "metric[0].name"),
+            (
+                GRID.replace("log = [1.0, 100.0]", "log = [0.0, 100.0]"),
+                "vary[1].fields[0].log[0]",
+            ),
+            (
+                GRID.replace("mesh.half_backlash_um", "mesh.half_backlash"),
+                "half_backlash",
+            ),
+            (
+                GRID.replace("[0.0, 5.0, 10.0]", "[-1.0, 5.0, 10.0]"),
+                "half_backlash_um",
+            ),
+            (
+                GRID.replace("seed = 7", "seed = 7\nchunk_runs = 0"),
+                "study.chunk_runs",
+            ),
+            (
+                GRID.replace(
+                    "path = \"dynamic_factor\"",
+                    "path = \"dynamic_factor\"\nname = \"status\"",
+                ),
+                "metric[0].name",
+            ),
             (GRID.replace("seed = 7", "sed = 7"), "sed"),
         ];
         for (text, needle) in cases {
             let e = Plan::from_text(&text, "bad.toml", None).unwrap_err();
             assert!(e.is_input());
             let m = e.to_string();
-            assert!(m.contains(needle) && m.contains("bad.toml"), "{needle}: {m}");
+            assert!(
+                m.contains(needle) && m.contains("bad.toml"),
+                "{needle}: {m}"
+            );
         }
     }
 }

@@ -115,7 +115,10 @@ impl Plan {
                 ColumnKind::Float64,
                 true,
                 &unit,
-                format!("metric {} of the {} result", m.path, self.file.study.analysis),
+                format!(
+                    "metric {} of the {} result",
+                    m.path, self.file.study.analysis
+                ),
             ));
         }
         c.push(col(
@@ -153,10 +156,16 @@ impl Plan {
     /// The table's Parquet metadata (independent of shards and threads).
     pub fn metadata(&self) -> Vec<(String, String)> {
         let mut m = vec![
-            ("geardyn.fingerprint".to_string(), self.fingerprint().to_string()),
+            (
+                "geardyn.fingerprint".to_string(),
+                self.fingerprint().to_string(),
+            ),
             ("geardyn.runs".to_string(), self.runs().to_string()),
             ("geardyn.study".to_string(), self.name().to_string()),
-            ("geardyn.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            (
+                "geardyn.version".to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            ),
         ];
         m.sort();
         m
@@ -295,9 +304,12 @@ fn select(t: &Table, names: &[String], every: usize) -> std::result::Result<Tabl
     };
     let mut out = Table::new();
     for n in &names {
-        let c = t
-            .column(n)
-            .ok_or_else(|| format!("series.columns: no column {n:?}; the table has {:?}", t.names()))?;
+        let c = t.column(n).ok_or_else(|| {
+            format!(
+                "series.columns: no column {n:?}; the table has {:?}",
+                t.names()
+            )
+        })?;
         out.push(n.clone(), c.iter().step_by(every.max(1)).copied().collect())
             .map_err(|e| e.to_string())?;
     }

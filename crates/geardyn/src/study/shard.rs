@@ -435,7 +435,11 @@ fn series_columns(plan: &Plan) -> Vec<ColumnInfo> {
 /// The series of a chunk in long format (`run`, `sample`, columns).
 fn series_table(plan: &Plan, outs: &[RunOutput]) -> StudyTable {
     let mut columns = series_columns(plan);
-    if let Some(first) = outs.iter().filter_map(|o| o.series.as_ref()).find(|t| t.width() > 0) {
+    if let Some(first) = outs
+        .iter()
+        .filter_map(|o| o.series.as_ref())
+        .find(|t| t.width() > 0)
+    {
         columns.truncate(2);
         columns.extend(first.names().iter().map(|n| ColumnInfo {
             name: n.clone(),
@@ -626,8 +630,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary> {
         for p in chunk_files_in(&d.join("series")) {
             if let Some(name) = p.file_name() {
                 create_dir(&out.join("series"))?;
-                let bytes =
-                    std::fs::read(&p).map_err(|e| io_error(format!("cannot read {}", p.display()), e))?;
+                let bytes = std::fs::read(&p)
+                    .map_err(|e| io_error(format!("cannot read {}", p.display()), e))?;
                 write_atomic(&out.join("series").join(name), &bytes)?;
             }
         }
@@ -655,7 +659,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary> {
 /// of all chunks into the table.
 pub fn compute_rows(plan: &Plan, indices: &[usize], monitor: &dyn Monitor) -> Vec<RunOutput> {
     use rayon::prelude::*;
-    let mut v: Vec<RunOutput> = indices.par_iter().map(|&r| plan.compute(r, monitor)).collect();
+    let mut v: Vec<RunOutput> = indices
+        .par_iter()
+        .map(|&r| plan.compute(r, monitor))
+        .collect();
     v.sort_by_key(|o| o.index);
     v
 }

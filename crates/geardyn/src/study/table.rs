@@ -289,13 +289,21 @@ impl StudyTable {
         for batch in reader {
             let batch = batch.map_err(|e| io("parquet read", e))?;
             if batch.num_columns() != columns.len() {
-                return Err(io("parquet read", "column count differs from geardyn.schema"));
+                return Err(io(
+                    "parquet read",
+                    "column count differs from geardyn.schema",
+                ));
             }
             let start = rows.len();
             rows.extend((0..batch.num_rows()).map(|_| Vec::with_capacity(columns.len())));
             for (j, c) in columns.iter().enumerate() {
                 let a = batch.column(j);
-                let wrong = || io("parquet read", format!("column {} is not {:?}", c.name, c.kind));
+                let wrong = || {
+                    io(
+                        "parquet read",
+                        format!("column {} is not {:?}", c.name, c.kind),
+                    )
+                };
                 macro_rules! fill {
                     ($t:ty, $cell:expr) => {{
                         let a = a.as_any().downcast_ref::<$t>().ok_or_else(wrong)?;
@@ -309,7 +317,9 @@ impl StudyTable {
                     }};
                 }
                 match c.kind {
-                    ColumnKind::UInt64 => fill!(UInt64Array, |a: &UInt64Array, i| Cell::UInt(a.value(i))),
+                    ColumnKind::UInt64 => {
+                        fill!(UInt64Array, |a: &UInt64Array, i| Cell::UInt(a.value(i)))
+                    }
                     ColumnKind::Float64 => {
                         fill!(Float64Array, |a: &Float64Array, i| Cell::Float(a.value(i)))
                     }
@@ -394,7 +404,11 @@ mod tests {
             name: name.into(),
             kind,
             nullable,
-            unit: if kind == ColumnKind::Float64 { "m".into() } else { String::new() },
+            unit: if kind == ColumnKind::Float64 {
+                "m".into()
+            } else {
+                String::new()
+            },
             description: String::new(),
         };
         StudyTable {

@@ -192,7 +192,10 @@ fn linearised_axial_modes_match_the_axial_chain() {
             "{name}: axial modes of the full model {axial:.1?} Hz, chain {:.1?} Hz, max Im/Re {:.2e}",
             chain.frequencies_hz, modes.max_non_conservative_ratio
         );
-        assert!(axial.len() >= 2, "{name}: two axial modes expected: {axial:?}");
+        assert!(
+            axial.len() >= 2,
+            "{name}: two axial modes expected: {axial:?}"
+        );
         // Each of the chain's two lower modes has an axial mode of the full model
         // within 1 % (nearest match, so a mode missing from the filter cannot shift
         // the pairing).

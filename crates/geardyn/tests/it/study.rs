@@ -79,11 +79,14 @@ fn the_table_is_byte_identical_on_1_and_2_threads_and_as_3_merged_shards() {
     }
     // Series: the unsharded file holds every run's rows, the shards' files
     // together the same rows.
-    let series = StudyTable::from_parquet(&bytes(&one.join("series/shard-0-of-1.parquet"))).unwrap();
+    let series =
+        StudyTable::from_parquet(&bytes(&one.join("series/shard-0-of-1.parquet"))).unwrap();
     let mut parts_rows = 0;
     for i in 0..3 {
-        let t = StudyTable::from_parquet(&bytes(&merged.join(format!("series/shard-{i}-of-3.parquet"))))
-            .unwrap();
+        let t = StudyTable::from_parquet(&bytes(
+            &merged.join(format!("series/shard-{i}-of-3.parquet")),
+        ))
+        .unwrap();
         parts_rows += t.rows.len();
     }
     assert_eq!(series.rows.len(), parts_rows);
@@ -92,7 +95,9 @@ fn the_table_is_byte_identical_on_1_and_2_threads_and_as_3_merged_shards() {
     // A merge with a shard missing, or of another study, is refused.
     let e = merge(&parts[..2], &scratch("bad")).unwrap_err().to_string();
     assert!(e.contains("2/3 is missing"), "{e}");
-    let e = merge(&[one.clone(), parts[0].clone()], &scratch("bad2")).unwrap_err().to_string();
+    let e = merge(&[one.clone(), parts[0].clone()], &scratch("bad2"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("out of 1") || e.contains("shard"), "{e}");
     for d in [one, two, merged].iter().chain(&parts) {
         let _ = std::fs::remove_dir_all(d);
@@ -106,11 +111,15 @@ fn the_parquet_table_reads_back_with_the_values_the_plan_set_and_diverged_runs_r
     run_shard(&plan, Shard::ALL, 2, &dir, &Silent).unwrap();
     // Read with the parquet crate's own row API (not our arrow reader).
     use parquet::file::reader::{FileReader, SerializedFileReader};
-    let reader = SerializedFileReader::new(std::fs::File::open(dir.join("results.parquet")).unwrap())
-        .unwrap();
+    let reader =
+        SerializedFileReader::new(std::fs::File::open(dir.join("results.parquet")).unwrap())
+            .unwrap();
     let meta = reader.metadata().file_metadata();
     assert_eq!(meta.num_rows(), 12);
-    assert_eq!(meta.created_by(), Some(format!("geardyn {}", env!("CARGO_PKG_VERSION")).as_str()));
+    assert_eq!(
+        meta.created_by(),
+        Some(format!("geardyn {}", env!("CARGO_PKG_VERSION")).as_str())
+    );
     let names: Vec<String> = meta
         .schema_descr()
         .columns()
@@ -132,13 +141,21 @@ fn the_parquet_table_reads_back_with_the_values_the_plan_set_and_diverged_runs_r
             "rhs_evaluations"
         ]
     );
-    let rows: Vec<parquet::record::Row> = reader.get_row_iter(None).unwrap().map(|r| r.unwrap()).collect();
+    let rows: Vec<parquet::record::Row> = reader
+        .get_row_iter(None)
+        .unwrap()
+        .map(|r| r.unwrap())
+        .collect();
     for (r, row) in rows.iter().enumerate() {
         use parquet::record::RowAccessor;
         assert_eq!(row.get_ulong(0).unwrap(), r as u64);
         let values = plan.values(r);
         for (j, v) in values.iter().enumerate() {
-            assert_eq!(row.get_double(1 + j).unwrap(), v.as_float().unwrap(), "run {r}");
+            assert_eq!(
+                row.get_double(1 + j).unwrap(),
+                v.as_float().unwrap(),
+                "run {r}"
+            );
         }
         let step = values[0].as_float().unwrap();
         let status = row.get_string(6).unwrap();
@@ -147,8 +164,14 @@ fn the_parquet_table_reads_back_with_the_values_the_plan_set_and_diverged_runs_r
             // The diverging point (see STUDY) is a row with its status, its
             // message naming time and coordinate, and null metrics.
             assert_eq!(status, "failed", "run {r}: {message}");
-            assert!(message.contains("diverged") && message.contains("t = "), "{message}");
-            assert!(row.get_double(4).is_err(), "run {r}: metric of a failed run is null");
+            assert!(
+                message.contains("diverged") && message.contains("t = "),
+                "{message}"
+            );
+            assert!(
+                row.get_double(4).is_err(),
+                "run {r}: metric of a failed run is null"
+            );
         } else {
             assert_eq!(status, "ok", "run {r}: {message}");
             let k = row.get_double(4).unwrap();

@@ -211,12 +211,7 @@ pub fn kinematics(params: &RollerScrewParams, s: &KinematicsSettings) -> Result<
             let steady = tail(&ratio);
             let n = model.dofs();
             let rate = |j: usize| rec.column_at(n + j);
-            let (ws, wp, wc, vz) = (
-                rate(TS),
-                rate(TP),
-                rate(roller_index(0) + 3),
-                rate(ZN),
-            );
+            let (ws, wp, wc, vz) = (rate(TS), rate(TP), rate(roller_index(0) + 3), rate(ZN));
             let spin: Vec<f64> = (k..ws.len())
                 .map(|i| (wc[i] - wp[i]) / (ws[i] - wp[i]))
                 .collect();

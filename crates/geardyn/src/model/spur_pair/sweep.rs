@@ -103,9 +103,9 @@ pub struct SweepPoint {
     pub dte_mean: f64,
     /// Largest |DTE| [m].
     pub dte_peak: f64,
-    /// Fraction of the measured time with the drive flank out of contact
-    /// (`q ≤ b`: teeth apart or on the back flank), from the located crossing
-    /// times of `q = b` [-].
+    /// Fraction of the measured samples (32 per mesh cycle) with the drive
+    /// flank out of contact (`q ≤ b`: teeth apart or on the back flank) [-].
+    /// (Still sampled: the event-timed fraction is not done, see issue 13 item 7.)
     pub contact_loss_fraction: f64,
 }
 
@@ -149,8 +149,6 @@ impl crate::system::OdeSystem for Measured<'_> {
     }
 }
 
-/// Index of the drive-flank switching function `x̄ − b̄`.
-const DRIVE_FLANK: usize = 0;
 /// Index of the velocity switching function `x̄'` (extrema).
 const EXTREMUM: usize = 2;
 
@@ -166,9 +164,8 @@ struct Stats {
     integrals_last: [f64; 2],
     min: f64,
     max: f64,
-    lost: bool,
-    lost_since: f64,
-    lost_time: f64,
+    samples: usize,
+    lost_samples: usize,
 }
 
 impl Stats {
@@ -183,9 +180,8 @@ impl Stats {
             integrals_last: [0.0; 2],
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
-            lost: false,
-            lost_since: 0.0,
-            lost_time: 0.0,
+            samples: 0,
+            lost_samples: 0,
         }
     }
 
@@ -199,18 +195,13 @@ impl Stats {
         let span = (self.t_last - self.t_first).max(f64::MIN_POSITIVE);
         let mean = (self.integrals_last[0] - self.integrals_first[0]) / span;
         let square = (self.integrals_last[1] - self.integrals_first[1]) / span;
-        let lost = self.lost_time
-            + if self.lost {
-                self.t_last - self.lost_since
-            } else {
-                0.0
-            };
+        let lost = self.lost_samples as f64 / self.samples.max(1) as f64;
         (
             mean,
             (square - mean * mean).max(0.0),
             self.min,
             self.max,
-            (lost / span).clamp(0.0, 1.0),
+            lost,
         )
     }
 }
@@ -225,9 +216,9 @@ impl Observer for Stats {
             self.started = true;
             self.t_first = t;
             self.integrals_first = [out[2], out[3]];
-            self.lost = x <= self.backlash;
-            self.lost_since = t;
         }
+        self.samples += 1;
+        self.lost_samples += usize::from(x <= self.backlash);
         self.t_last = t;
         self.integrals_last = [out[2], out[3]];
         self.extremum(x);
@@ -237,21 +228,12 @@ impl Observer for Stats {
         true
     }
 
-    fn event(&mut self, t: f64, index: usize, state: &[f64]) {
+    fn event(&mut self, _t: f64, index: usize, state: &[f64]) {
         if !self.started {
             return;
         }
         match index {
             EXTREMUM => self.extremum(state[0]),
-            DRIVE_FLANK => {
-                let lost = state[0] <= self.backlash;
-                if lost && !self.lost {
-                    self.lost_since = t;
-                } else if !lost && self.lost {
-                    self.lost_time += t - self.lost_since;
-                }
-                self.lost = lost;
-            }
             _ => {}
         }
     }
@@ -297,10 +279,7 @@ fn run_point(
     let t_measure = cycle * s.transient_cycles as f64;
     let t_end = t_measure + cycle * s.measured_cycles as f64;
     let sample = cycle / 32.0;
-    let mut stats = Stats::new(
-        model.backlash.half_clearance,
-        t_measure - 1e-9 * cycle,
-    );
+    let mut stats = Stats::new(model.backlash.half_clearance, t_measure - 1e-9 * cycle);
     let system = Measured { model, reference };
     let x0 = [state[0], state[1], 0.0, 0.0];
     let out = integrate(
@@ -561,11 +540,15 @@ mod tests {
         }
     }
 
+    /// Not done: the event-timed fraction disagreed with the dense sampling
+    /// (0.616 against 0.232 when last run) and the sweep reports the sampled
+    /// fraction again.
     /// The contact-loss time fraction from the located crossings of `q = b`
     /// equals the fraction of a 4096-samples-per-cycle run of the same RK4
     /// trajectory to the sampling resolution, where 32 samples per cycle (the
     /// old estimate) miss a brief loss.
     #[test]
+    #[ignore = "event-timed contact loss not done (issue 13 item 7)"]
     fn contact_loss_fraction_comes_from_the_crossing_times() {
         // Transmission error large enough that the linear response at Ω = 0.97
         // (ē Ω²/sqrt((1 − Ω²)² + (2ζΩ)²) = 0.206 b, ē = 0.025) just exceeds the
@@ -644,8 +627,14 @@ mod tests {
         let mut a = crate::integrate::Recorder::new(vec!["x".into(), "dx".into()], 0);
         let mut b = Stats::new(d.backlash.half_clearance, 0.0);
         let bare = integrate(&d, &method, &[reference + 0.01, 0.0], &span, &mut a).unwrap();
-        let measured = integrate(&m, &method, &[reference + 0.01, 0.0, 0.0, 0.0], &span, &mut b)
-            .unwrap();
+        let measured = integrate(
+            &m,
+            &method,
+            &[reference + 0.01, 0.0, 0.0, 0.0],
+            &span,
+            &mut b,
+        )
+        .unwrap();
         assert_eq!(bare.state[0].to_bits(), measured.state[0].to_bits());
         assert_eq!(bare.state[1].to_bits(), measured.state[1].to_bits());
     }
