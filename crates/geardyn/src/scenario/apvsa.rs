@@ -77,10 +77,10 @@ pub struct Gears {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StiffnessUnitFile {
-    /// N/m as printed.
-    NPerM,
-    /// N/mm (a kN/m ↔ kN/mm misprint; the default).
+    /// N/m as printed (the default).
     #[default]
+    NPerM,
+    /// N/mm (a kN/m ↔ kN/mm misprint).
     NPerMm,
     /// Table A1's N·m/°, at the central gear's radius (r_ty, r_nn).
     NmPerDeg,

@@ -52,10 +52,11 @@ impl RingMeshSign {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MeshStiffnessUnit {
-    /// N/m, as printed in Table 2.
-    NewtonPerMetre,
-    /// N/mm (the physically consistent reading; default).
+    /// N/m, as printed in Table 2 (the default: the reading under which
+    /// the model reproduces the seed's stiffness against H, Fig. 9).
     #[default]
+    NewtonPerMetre,
+    /// N/mm (mesh damping ratios 0.027/0.039 instead of 0.85/1.23).
     NewtonPerMillimetre,
     /// N·m/° of Table A1 at the central gear's radius.
     NewtonMetrePerDegree,

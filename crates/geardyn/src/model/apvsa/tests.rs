@@ -287,7 +287,7 @@ fn willis_kinematics_with_the_carrier_grounded() {
 /// (Willis, closed form) to within the mesh compliance.
 #[test]
 fn willis_kinematics_in_a_run() {
-    let mut p = ApvsaParams::table2();
+    let mut p = ApvsaParams::table2_in(MeshStiffnessUnit::NewtonPerMillimetre);
     p.spring_stiffness = 1e-3;
     p.sun_error_amplitude = 0.0;
     p.ring_error_amplitude = 0.0;
@@ -363,7 +363,8 @@ fn mesh_damping_ratios_of_both_readings() {
         (zt - 0.8463).abs() < 2e-4 && (zn - 1.2278).abs() < 2e-4,
         "{zt} {zn}"
     );
-    let (ct, cn) = ApvsaParams::table2().mesh_damping_ratios();
+    let (ct, cn) =
+        ApvsaParams::table2_in(MeshStiffnessUnit::NewtonPerMillimetre).mesh_damping_ratios();
     let r = 1000f64.sqrt();
     assert!((ct * r - zt).abs() < 1e-12 && (cn * r - zn).abs() < 1e-12);
     assert!((0.02..0.1).contains(&ct) && (0.02..0.1).contains(&cn));
@@ -385,7 +386,7 @@ fn reflected_inertia(p: &ApvsaParams, g: f64) -> f64 {
 /// well under 1 %), and the residual torque leaves `θ_wk = T_res/K_free`.
 #[test]
 fn torque_controlled_impact_rings_at_the_spring_mode() {
-    let p = ApvsaParams::table2();
+    let p = ApvsaParams::table2_in(MeshStiffnessUnit::NewtonPerMillimetre);
     let h = 0.110;
     let test = ImpactTest {
         residual_torque: -1.0,
@@ -482,7 +483,7 @@ fn prescribed_backlash_effect_is_the_closed_form() {
         duration: 0.5,
         ..Default::default()
     };
-    let p = ApvsaParams::table2();
+    let p = ApvsaParams::table2_in(MeshStiffnessUnit::NewtonPerMillimetre);
     let r = nonlinear_effects(&p, &study).unwrap();
     let bound = r.prescribed_backlash_bound;
     // (a_o/a_p) n_p r_xx K b at H = 80 mm: (60/40) · 2 · 0.0388 · 1.613e6 · 1e-6.
