@@ -153,10 +153,26 @@ fn linearised_axial_modes_match_the_axial_chain() {
         ThreadStiffnessModel::LoadDistribution,
         ThreadLinearisationChoice::Tangent,
     );
-    // The payload reading (Weight, load-distribution tangent) is printed
-    // only: its lowest axial mode (516.5 Hz in the full model) turns the nut
-    // through the lead, which the three-mass chain (477.4 Hz) leaves out, so
-    // the chain is no 1 % reference for it.
+    // The payload reading (Weight, load-distribution tangent): its lowest
+    // axial mode (516.5 Hz in the full model) turns the nut through the
+    // lead, which the three-mass chain (477.4 Hz) leaves out, so the chain is
+    // no 1 % reference for it; Rayleigh's principle still holds: 10.2 kg more
+    // on the nut (and a softer per-roller thread) lowers the lowest axial mode.
+    let lowest_axial = |s: &RollerScrewScenario| {
+        let model = RollerScrew::new(s.params().unwrap()).unwrap();
+        analysis::modes(&model)
+            .unwrap()
+            .undamped
+            .iter()
+            .filter(|m| m.axial_fraction > 0.3)
+            .map(|m| m.frequency_hz)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (bare, heavy) = (lowest_axial(&e), lowest_axial(&loaded));
+    assert!(
+        heavy < 0.5 * bare,
+        "payload {heavy} Hz vs bare nut {bare} Hz"
+    );
     for (name, scenario) in [("example", e)] {
         let params = scenario.params().unwrap();
         let p = params.clone();
