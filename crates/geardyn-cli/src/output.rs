@@ -97,7 +97,8 @@ pub const PLOT_SAMPLES: usize = 20_000;
 /// duration (issue 14 item 6). It keeps a bounded copy for the figures: every
 /// sample when the run has at most [`PLOT_SAMPLES`], otherwise, per bucket of
 /// consecutive samples, the two samples where the first output is smallest
-/// and largest (the envelope a line plot of the whole run shows).
+/// and largest (the envelope a line plot of the whole run shows), and the
+/// last [`PLOT_TAIL_SAMPLES`] at full rate (for the zoom on the last cycles).
 /// A failed write stops the run (`cancelled`) and is returned by [`finish`](Self::finish).
 pub struct CsvStream {
     path: std::path::PathBuf,
@@ -111,7 +112,14 @@ pub struct CsvStream {
     bucket: Vec<f64>,
     bucket_len: usize,
     kept: Vec<Vec<f64>>,
+    tail: Vec<f64>,
+    tail_next: usize,
+    tail_len: usize,
 }
+
+/// Samples kept at full rate at the end of a long streamed run (the zoom
+/// panel of the last mesh cycles draws them, not the bucket extremes).
+pub const PLOT_TAIL_SAMPLES: usize = 4096;
 
 impl CsvStream {
     /// A stream to `path` with columns `t` and `outputs`, for a run of about
@@ -142,6 +150,16 @@ impl CsvStream {
             kept: vec![Vec::new(); names.len()],
             bucket: Vec::with_capacity(2 * names.len()),
             bucket_len: 0,
+            tail: vec![
+                0.0;
+                if stride > 1 {
+                    PLOT_TAIL_SAMPLES * names.len()
+                } else {
+                    0
+                }
+            ],
+            tail_next: 0,
+            tail_len: 0,
             names,
             stride,
         })
@@ -206,9 +224,25 @@ impl CsvStream {
         self.error.take()
     }
 
-    /// The samples kept for the figures, as a table with the file's columns.
+    /// The samples kept for the figures, as a table with the file's columns:
+    /// for a long run the bucket extremes up to the full-rate tail, then the tail.
     pub fn plot_table(&mut self) -> Table {
         self.flush_bucket();
+        if self.tail_len > 0 {
+            let w = self.names.len();
+            let start = (self.tail_next + PLOT_TAIL_SAMPLES - self.tail_len) % PLOT_TAIL_SAMPLES;
+            let t0 = self.tail[start * w];
+            let keep = self.kept[0].partition_point(|t| *t < t0);
+            for c in self.kept.iter_mut() {
+                c.truncate(keep);
+            }
+            for k in 0..self.tail_len {
+                let i = (start + k) % PLOT_TAIL_SAMPLES;
+                for (c, v) in self.kept.iter_mut().zip(&self.tail[i * w..(i + 1) * w]) {
+                    c.push(*v);
+                }
+            }
+        }
         let mut t = Table::new();
         for (n, c) in self.names.iter().zip(std::mem::take(&mut self.kept)) {
             let _ = t.push(n, c);
@@ -246,6 +280,11 @@ impl geardyn::integrate::Observer for CsvStream {
             return;
         }
         let w = self.names.len();
+        let at = self.tail_next * w;
+        self.tail[at] = t;
+        self.tail[at + 1..at + w].copy_from_slice(outputs);
+        self.tail_next = (self.tail_next + 1) % PLOT_TAIL_SAMPLES;
+        self.tail_len = (self.tail_len + 1).min(PLOT_TAIL_SAMPLES);
         let x = outputs.first().copied().unwrap_or(0.0);
         if self.bucket_len == 0 {
             self.bucket.clear();

@@ -95,10 +95,10 @@ fn set(doc: &mut toml::Table, path: &str, value: Option<toml::Value>) {
 /// Cancels a run after `limit` of wall time: a run still going then counts
 /// as a hang (a bound on termination, not a speed requirement: every
 /// default run here takes well under a second in the test profile).
-struct Deadline {
-    start: Instant,
-    limit: Duration,
-    hit: AtomicBool,
+pub(super) struct Deadline {
+    pub(super) start: Instant,
+    pub(super) limit: Duration,
+    pub(super) hit: AtomicBool,
 }
 
 impl Monitor for Deadline {
@@ -112,7 +112,7 @@ impl Monitor for Deadline {
 }
 
 /// The model's cheapest analysis, run on accepted mutations.
-fn cheapest(model: &str) -> &'static str {
+pub(super) fn cheapest(model: &str) -> &'static str {
     match model {
         "spur-pair" => "time",
         "apvsa" => "stiffness",

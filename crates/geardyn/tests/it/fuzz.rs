@@ -9,8 +9,8 @@
 //! The case count and the seed are fixed in CI (48 cases per model, seed
 //! 14); a longer run by hand:
 //! `GEARDYN_FUZZ_CASES=2000 GEARDYN_FUZZ_SEED=7 cargo test -p geardyn --test it fuzz -- --nocapture`.
+use super::field_matrix::{cheapest, Deadline};
 use geardyn::analysis::registry::{Scenario, MODELS};
-use geardyn::integrate::Monitor;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use std::cell::RefCell;
@@ -168,33 +168,6 @@ fn apply(text: &str, edits: &[Edit]) -> String {
         }
     }
     s
-}
-
-/// Cancels a run after the bound; a cancelled run counts as a hang.
-struct Deadline {
-    start: Instant,
-    limit: Duration,
-    hit: AtomicBool,
-}
-
-impl Monitor for Deadline {
-    fn cancelled(&self) -> bool {
-        let over = self.start.elapsed() > self.limit;
-        if over {
-            self.hit.store(true, Ordering::Relaxed);
-        }
-        over
-    }
-}
-
-fn cheapest(model: &str) -> &'static str {
-    match model {
-        "spur-pair" => "time",
-        "apvsa" => "stiffness",
-        "planetary" => "modes",
-        "roller-screw" => "kinematics",
-        _ => "modes",
-    }
 }
 
 #[derive(Default)]
