@@ -3,8 +3,10 @@ use super::{sig3, Section};
 
 /// Label of Table 2 read as printed: N/m, ring-mesh sign as first reconstructed.
 pub const AS_PRINTED: &str = "as printed: N/m, same-sense ring";
-/// Label of the default reading: N/mm, Willis ring-mesh sign.
-pub const CONSISTENT: &str = "consistent: N/mm, Willis";
+/// Label of the default reading: N/m as printed, Willis ring-mesh sign.
+pub const DEFAULT: &str = "default: N/m, Willis";
+/// Label of the N/mm reading (mesh damping ratios 0.027/0.039), Willis sign.
+pub const CONSISTENT: &str = "N/mm, Willis";
 /// Label of Table A1's unit: N·m/° at the central gear's radius, Willis sign.
 pub const TABLE_A1: &str = "Table A1: N·m/° at r_ty, r_nn, Willis";
 use crate::analysis::apvsa::{self as an, CompareResult, IdentifyResult};
@@ -79,13 +81,17 @@ fn reading_results(label: &str, s: &ApvsaScenario) -> Result<ReadingResults> {
 /// Every APVSA analysis on the defaults, with the seed's numbers beside ours.
 pub fn apvsa() -> Result<(Section, ApvsaResults)> {
     let s = ApvsaScenario::example();
-    let consistent = reading_results(CONSISTENT, &s)?;
+    let consistent = reading_results(DEFAULT, &s)?;
     let readings = vec![
         reading_results(
             AS_PRINTED,
             &with_reading(&s, StiffnessUnitFile::NPerM, RingMeshSignFile::AsPrinted),
         )?,
         consistent.clone(),
+        reading_results(
+            CONSISTENT,
+            &with_reading(&s, StiffnessUnitFile::NPerMm, RingMeshSignFile::Willis),
+        )?,
         reading_results(
             TABLE_A1,
             &with_reading(&s, StiffnessUnitFile::NmPerDeg, RingMeshSignFile::Willis),
