@@ -165,27 +165,23 @@ impl CsvStream {
         })
     }
 
-    fn keep(&mut self, row: &[f64]) {
-        for (c, v) in self.kept.iter_mut().zip(row) {
-            c.push(*v);
-        }
-    }
-
     fn flush_bucket(&mut self) {
         let w = self.names.len();
         if self.bucket_len == 0 {
             return;
         }
-        let (lo, hi) = (self.bucket[..w].to_vec(), self.bucket[w..].to_vec());
-        // In time order.
-        if lo[0] <= hi[0] {
-            self.keep(&lo);
-            if hi[0] != lo[0] {
-                self.keep(&hi);
-            }
+        // The two kept rows (smallest and largest first output), in time order.
+        let (lo, hi) = (0, w);
+        let (first, second) = if self.bucket[lo] <= self.bucket[hi] {
+            (lo, hi)
         } else {
-            self.keep(&hi);
-            self.keep(&lo);
+            (hi, lo)
+        };
+        let same = self.bucket[lo] == self.bucket[hi];
+        for at in [first, second].into_iter().take(if same { 1 } else { 2 }) {
+            for (c, v) in self.kept.iter_mut().zip(&self.bucket[at..at + w]) {
+                c.push(*v);
+            }
         }
         self.bucket_len = 0;
     }

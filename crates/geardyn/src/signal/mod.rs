@@ -54,7 +54,8 @@ pub use self::spectrum::{
     amplitude_spectrum, Spectrum, SpectrumPlanner, SpectrumScratch, MIN_SPECTRUM_LEN,
 };
 pub use self::stats::{
-    order_table, point_sample, rms_envelope, series_stats, OrderPeak, SeriesStats,
+    last_window, order_table, point_sample, rms_envelope, series_stats, to_db, OrderPeak,
+    SeriesStats,
 };
 pub use self::welch::{welch_psd, Psd, MIN_SEGMENT_LEN};
 pub use self::window::Window;

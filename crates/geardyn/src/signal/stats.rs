@@ -113,6 +113,30 @@ pub fn order_table(peaks: &[Peak], reference_hz: f64) -> Vec<OrderPeak> {
         .collect()
 }
 
+/// Amplitudes in decibels re `reference`: `20 log10(a / reference)` [dB],
+/// floored at 120 dB below the largest value (zeros and the noise floor of a
+/// clean simulation would otherwise run to −∞).
+pub fn to_db(a: &[f64], reference: f64) -> Vec<f64> {
+    let peak = a
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let floor = (peak * 1e-6).max(f64::MIN_POSITIVE);
+    a.iter()
+        .map(|v| 20.0 * (v.abs().max(floor) / reference).log10())
+        .collect()
+}
+
+/// Index of the first sample of the window `[x_end - width, x_end]` of an
+/// increasing abscissa `x` (a zoom on the last cycles of a run).
+pub fn last_window(x: &[f64], width: f64) -> usize {
+    match x.last() {
+        Some(end) => x.partition_point(|v| *v < end - width),
+        None => 0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,5 +180,22 @@ mod tests {
         for (_, v) in e {
             assert!((v - 3.0 / 2f64.sqrt()).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn decibels_and_floor() {
+        // 20 log10(10 / 1) = 20 dB; 20 log10(0.1) = −20 dB; zero → the floor 120 dB below the peak.
+        let db = to_db(&[10.0, 0.1, 0.0], 1.0);
+        assert!((db[0] - 20.0).abs() < 1e-12);
+        assert!((db[1] + 20.0).abs() < 1e-12);
+        assert!((db[2] - (20.0 - 120.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn last_window_starts_at_end_minus_width() {
+        let t: Vec<f64> = (0..=10).map(|i| i as f64).collect();
+        assert_eq!(last_window(&t, 3.0), 7);
+        assert_eq!(last_window(&t, 100.0), 0);
+        assert_eq!(last_window(&[], 1.0), 0);
     }
 }
