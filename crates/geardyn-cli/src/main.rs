@@ -58,7 +58,7 @@ enum Command {
     /// Finite-element housings: modes, Craig–Bampton reduction, and the reducer coupled to its housing (seed 001, docs/models/housing.md).
     #[command(subcommand)]
     Housing(cmd::housing::Command),
-    /// Time-varying mesh stiffness [N/m] of an involute spur pair (external or internal) against mesh position by the potential energy method, and the Hertzian thread stiffness [N/m] (seed 002 §4).
+    /// Time-varying mesh stiffness [N/m] by the potential energy method: the roller screw's roller–ring pair and Hertzian thread stiffness [N/m] (seed 002 §4), or with --teeth any external spur or helical pair beside ISO 6336-1 Method B c′ and c_γα [N/(mm·µm)] (docs/models/stiffness.md).
     MeshStiffness(cmd::roller_screw::MeshStiffnessArgs),
     /// Amplitude spectrum (in the column's unit, and dB), peaks [Hz], mesh orders and condition-monitoring features of a CSV column (any measured or simulated signal; no seed figure).
     Spectrum(cmd::spectrum::Args),

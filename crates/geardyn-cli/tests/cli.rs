@@ -494,3 +494,45 @@ fn a_streamed_time_csv_is_complete_and_agrees_with_json() {
     assert_eq!(bare["samples"], 10_001);
     assert!(text.starts_with("t,dte,"), "{}", &text[..40]);
 }
+
+/// `mesh-stiffness --teeth`: any external spur pair, potential energy beside
+/// ISO 6336-1 Method B (c′ of the 19/48 pair, m = 3.2 mm: 0.8 · 0.975/q′ =
+/// 12.83 N/(mm·µm) with q′ = 0.04723 + 0.15551/19 + 0.25791/48, E = 206 GPa),
+/// the PE/ISO ratio inside the ±20 % band of docs/models/stiffness.md.
+#[test]
+fn mesh_stiffness_of_any_spur_pair_beside_iso() {
+    let d = tmp("gear-stiffness");
+    let o = geardyn(&[
+        "mesh-stiffness",
+        "--teeth",
+        "19,48",
+        "--module-mm",
+        "3.2",
+        "--face-width-mm",
+        "16",
+        "--samples",
+        "90",
+        "--json",
+        "-o",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let q = 0.04723 + 0.15551 / 19.0 + 0.25791 / 48.0;
+    let c_iso = v["iso"]["c_prime"].as_f64().unwrap() * 1e-9;
+    assert!((c_iso - 0.8 * 0.975 / q).abs() < 1e-9, "{c_iso}");
+    let ratio = v["c_gamma_alpha_ratio"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() < 0.2, "{ratio}");
+    assert!(d.join("mesh_stiffness.csv").is_file());
+    assert!(d.join("mesh_stiffness.png").is_file());
+    let bad = geardyn(&[
+        "mesh-stiffness",
+        "--teeth",
+        "19,48",
+        "--slices",
+        "0",
+        "--helix-angle-deg",
+        "10",
+    ]);
+    assert_input_error(&bad, &["slices"]);
+}

@@ -53,11 +53,53 @@ pub enum Command {
 }
 
 /// `geardyn mesh-stiffness`: potential-energy mesh stiffness [N/m] of the roller–ring
-/// gear pair and the thread-pair stiffness of the roller-screw scenario (seed 002 §4).
+/// gear pair and the thread-pair stiffness of the roller-screw scenario (seed 002 §4);
+/// with `--teeth Z1,Z2`, of any external spur or helical pair beside ISO 6336-1
+/// Method B (c′, c_γα [N/(mm·µm)] and the PE/ISO ratios; docs/models/stiffness.md).
 #[derive(Debug, clap::Args)]
 pub struct MeshStiffnessArgs {
     #[command(flatten)]
     common: CommonArgs,
+    /// Teeth of pinion and gear, `Z1,Z2`: any external pair instead of the
+    /// roller screw's (the other gear options below apply then).
+    #[arg(long, value_delimiter = ',', num_args = 2, value_name = "Z1,Z2")]
+    teeth: Option<Vec<u32>>,
+    /// Normal module [mm].
+    #[arg(long, default_value_t = 3.0)]
+    module_mm: f64,
+    /// Normal pressure angle [deg].
+    #[arg(long, default_value_t = 20.0)]
+    pressure_angle_deg: f64,
+    /// Helix angle [deg] (0: spur; helical by uncoupled slices).
+    #[arg(long, default_value_t = 0.0)]
+    helix_angle_deg: f64,
+    /// Face width [mm].
+    #[arg(long, default_value_t = 20.0)]
+    face_width_mm: f64,
+    /// Addendum coefficient h_a* [-].
+    #[arg(long, default_value_t = 1.0)]
+    addendum: f64,
+    /// Dedendum coefficient h_f* [-] (also ISO's h_fP/m for C_B).
+    #[arg(long, default_value_t = 1.25)]
+    dedendum: f64,
+    /// Young's modulus [GPa] (both gears).
+    #[arg(long, default_value_t = 206.0)]
+    youngs_modulus_gpa: f64,
+    /// Poisson's ratio [-].
+    #[arg(long, default_value_t = 0.3)]
+    poisson_ratio: f64,
+    /// Bore radius over root radius r_int/r_f [-] of the Sainsot fillet foundation.
+    #[arg(long, default_value_t = 0.4)]
+    bore_over_root: f64,
+    /// Leave the fillet foundation out (tooth clamped on its root circle).
+    #[arg(long)]
+    no_foundation: bool,
+    /// Slices of a helical face [-].
+    #[arg(long, default_value_t = 20)]
+    slices: usize,
+    /// Samples over one mesh cycle [-].
+    #[arg(long, default_value_t = 360)]
+    samples: usize,
 }
 
 fn load(common: &CommonArgs) -> Result<(RollerScrewScenario, String, Option<PathBuf>)> {
@@ -130,7 +172,96 @@ pub fn run(cmd: Command) -> Result<()> {
 
 /// Runs `geardyn mesh-stiffness`.
 pub fn run_mesh_stiffness(args: MeshStiffnessArgs) -> Result<()> {
+    if let Some(teeth) = &args.teeth {
+        return run_gear_pair_stiffness(&args, [teeth[0], teeth[1]]);
+    }
     analysis!(args.common, an::mesh_stiffness, write_mesh_stiffness);
+    Ok(())
+}
+
+fn run_gear_pair_stiffness(a: &MeshStiffnessArgs, teeth: [u32; 2]) -> Result<()> {
+    use geardyn::analysis::gear_stiffness::{gear_pair_stiffness, GearPairInput};
+    let input = GearPairInput {
+        teeth,
+        module: a.module_mm * 1e-3,
+        pressure_angle: a.pressure_angle_deg.to_radians(),
+        helix_angle: a.helix_angle_deg.to_radians(),
+        face_width: a.face_width_mm * 1e-3,
+        addendum_coefficient: a.addendum,
+        dedendum_coefficient: a.dedendum,
+        youngs_modulus: a.youngs_modulus_gpa * 1e9,
+        poisson_ratio: a.poisson_ratio,
+        bore_over_root: (!a.no_foundation).then_some(a.bore_over_root),
+        slices: a.slices,
+        samples: a.samples,
+    };
+    let dir = out_dir(&a.common)?;
+    let r = gear_pair_stiffness(&input).map_err(lib_error("command line"))?;
+    let per = |x: f64| x * 1e-9;
+    info(format!(
+        "z = {}/{}, ε_α = {:.3}: PE c_γα = {:.2}, ISO 6336-1 c_γα = {:.2} N/(mm·µm) (ratio {:.3}){}",
+        teeth[0],
+        teeth[1],
+        r.contact_ratio,
+        per(r.pe_c_gamma_alpha),
+        per(r.iso.c_gamma_alpha),
+        r.c_gamma_alpha_ratio,
+        match (r.pe_c_prime, r.c_prime_ratio) {
+            (Some(c), Some(q)) => format!(
+                "; PE c′ = {:.2}, ISO c′ = {:.2} (ratio {:.3})",
+                per(c),
+                per(r.iso.c_prime),
+                q
+            ),
+            _ => String::new(),
+        }
+    ));
+    if let Some(d) = &dir {
+        write_result(d, &r)?;
+        let angle: Vec<f64> = r
+            .cycle
+            .column("pinion_angle_rad")
+            .unwrap_or(&[])
+            .iter()
+            .map(|a| a.to_degrees())
+            .collect();
+        let mut series = vec![Series::line(
+            "meshing K(θ)",
+            angle.clone(),
+            r.cycle
+                .column("mesh_stiffness")
+                .unwrap_or(&[])
+                .iter()
+                .map(|x| x * 1e-6)
+                .collect(),
+        )];
+        if let Some(k) = r.cycle.column("single_pair_stiffness") {
+            series.push(Series::line(
+                "single pair",
+                angle.clone(),
+                k.iter().map(|x| x * 1e-6).collect(),
+            ));
+        }
+        series.push(Series::line(
+            "ISO 6336-1 c_γα b",
+            vec![
+                angle.first().copied().unwrap_or(0.0),
+                angle.last().copied().unwrap_or(0.0),
+            ],
+            vec![r.iso.mesh_stiffness * 1e-6; 2],
+        ));
+        line_plot(
+            &d.join("mesh_stiffness.png"),
+            "Mesh stiffness over one mesh cycle (potential energy) and ISO 6336-1",
+            "pinion rotation [deg]",
+            "K [N/µm]",
+            series,
+        )?;
+        info(format!("wrote {}", d.display()));
+    }
+    if a.common.json {
+        emit_json(&r)?;
+    }
     Ok(())
 }
 

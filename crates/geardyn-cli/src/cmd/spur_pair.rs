@@ -43,7 +43,14 @@ pub enum Command {
 }
 
 fn load(common: &CommonArgs) -> Result<(SpurPairScenario, String)> {
-    load_params(common, EXAMPLE_TOML)
+    let (mut s, label): (SpurPairScenario, String) = load_params(common, EXAMPLE_TOML)?;
+    // `mesh.stiffness_table` is relative to the scenario file.
+    s.base_dir = common
+        .params
+        .as_ref()
+        .and_then(|p| p.parent())
+        .map(|d| d.to_path_buf());
+    Ok((s, label))
 }
 
 /// Runs a spur-pair analysis.

@@ -23,6 +23,7 @@
 //! Long analyses take a [`Monitor`](crate::integrate::Monitor) for progress
 //! reports and cancellation ([`Silent`](crate::integrate::Silent) for none).
 pub mod apvsa;
+pub mod gear_stiffness;
 pub mod planetary;
 pub mod registry;
 pub mod roller_screw;

@@ -2,13 +2,24 @@
 use crate::integrate::{Monitor, Observer};
 use crate::model::spur_pair::analysis::{self, SpectrumResponse, TimeResponse};
 use crate::model::spur_pair::{frequency_sweep, SweepResult};
-use crate::scenario::spur_pair::SpurPairScenario;
+use crate::scenario::spur_pair::{DerivedInputs, SpurPairScenario};
 use crate::Result;
 
 /// Time response at the scenario's speed (`[run]`, `[solver]`, `[initial]`).
 pub fn time(s: &SpurPairScenario, monitor: &dyn Monitor) -> Result<TimeResponse> {
     let model = s.model()?;
-    analysis::time(&model, &s.time_settings(&model)?, monitor)
+    let mut r = analysis::time(&model, &s.time_settings(&model)?, monitor)?;
+    r.inputs = inputs(s)?;
+    Ok(r)
+}
+
+/// The scenario's [`DerivedInputs`] when it uses face width or material.
+pub fn inputs(s: &SpurPairScenario) -> Result<Option<DerivedInputs>> {
+    Ok(if s.uses_derived_inputs() {
+        Some(s.derived_inputs()?)
+    } else {
+        None
+    })
 }
 
 /// [`time`] with the samples streamed to `sink` as they are computed
@@ -20,7 +31,9 @@ pub fn time_streamed(
     sink: &mut dyn Observer,
 ) -> Result<TimeResponse> {
     let model = s.model()?;
-    analysis::time_streamed(&model, &s.time_settings(&model)?, monitor, sink)
+    let mut r = analysis::time_streamed(&model, &s.time_settings(&model)?, monitor, sink)?;
+    r.inputs = inputs(s)?;
+    Ok(r)
 }
 
 /// The names of the spur pair's outputs, the columns after `t` of its time series.
@@ -41,5 +54,7 @@ pub fn sweep(s: &SpurPairScenario) -> Result<SweepResult> {
 /// Spectrum of the steady-state DTE with the time response it comes from.
 pub fn spectrum(s: &SpurPairScenario, monitor: &dyn Monitor) -> Result<SpectrumResponse> {
     let model = s.model()?;
-    analysis::spectrum(&model, &s.time_settings(&model)?, monitor)
+    let mut r = analysis::spectrum(&model, &s.time_settings(&model)?, monitor)?;
+    r.time.inputs = inputs(s)?;
+    Ok(r)
 }

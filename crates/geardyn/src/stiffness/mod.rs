@@ -14,6 +14,7 @@
 
 pub mod error;
 pub mod hertz;
+pub mod iso6336;
 pub mod mesh_energy;
 pub mod quadrature;
 pub mod thread;

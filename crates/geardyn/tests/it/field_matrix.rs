@@ -147,6 +147,41 @@ fn cheapen(model: &str, doc: &mut toml::Table) {
     }
 }
 
+/// Further base documents of a model whose optional fields the built-in
+/// example leaves commented out, so that those fields are mutated too: the
+/// spur pair with its inertias and mean stiffness derived from face width and
+/// material (every material field given, the potential-energy method), run
+/// for 5 ms.
+fn variants(model: &str, base: &toml::Table) -> Vec<toml::Table> {
+    if model != "spur-pair" {
+        return vec![];
+    }
+    let mut doc = base.clone();
+    let gears = doc["gears"].as_table_mut().unwrap();
+    gears.remove("pinion_inertia");
+    gears.remove("gear_inertia");
+    for (k, v) in [
+        ("face_width_mm", toml::Value::Float(20.0)),
+        ("material", toml::Value::String("steel".into())),
+        ("youngs_modulus_gpa", toml::Value::Float(206.0)),
+        ("poisson_ratio", toml::Value::Float(0.3)),
+        ("density_kg_m3", toml::Value::Float(7850.0)),
+    ] {
+        gears.insert(k.into(), v);
+    }
+    let mesh = doc["mesh"].as_table_mut().unwrap();
+    mesh.remove("stiffness_mean");
+    mesh.insert(
+        "stiffness_method".into(),
+        toml::Value::String("potential-energy".into()),
+    );
+    // A tenth of the run: this variant is about `[gears]` and `[mesh]`.
+    let run = doc["run"].as_table_mut().unwrap();
+    run.insert("duration".into(), toml::Value::Float(0.005));
+    run.insert("steady_state_from".into(), toml::Value::Float(0.002));
+    vec![doc]
+}
+
 #[derive(Default, Debug)]
 struct Counts {
     cases: usize,
@@ -263,47 +298,53 @@ fn every_field_with_every_hostile_value() {
         }
         let mut base = Scenario::example(m.name).unwrap().document;
         cheapen(m.name, &mut base);
-        let mut fields = Vec::new();
-        leaves(&base, "", &mut fields);
+        let mut bases = vec![base.clone()];
+        bases.extend(variants(m.name, &base));
         let mut counts = Counts::default();
-        for (path, value) in &fields {
-            for (label, bad) in hostile(value) {
-                let mut doc = base.clone();
-                set(&mut doc, path, Some(bad));
-                check_case(m.name, label, doc, path, &mut counts);
-            }
-            if m.merge_defaults {
-                // Missing: a partial file takes the default, so this must run.
-                let mut doc = base.clone();
-                set(&mut doc, path, None);
-                check_case(m.name, "missing", doc, path, &mut counts);
-            }
-            // Written twice: a TOML error naming the key (fields of an
-            // array of tables are covered through its first table's keys).
-            if path.split('.').any(|p| p.parse::<usize>().is_ok()) {
-                continue;
-            }
-            let (table, key) = path.rsplit_once('.').unwrap_or(("", path.as_str()));
-            let line = format!("{key} = {value}\n{key} = {value}\n");
-            let text = if table.is_empty() {
-                line
-            } else {
-                format!("[{table}]\n{line}")
-            };
-            counts.cases += 1;
-            match catch_unwind(|| Scenario::from_text(m.name, &text, "twice.toml")) {
-                Err(_) => counts
-                    .failures
-                    .push(format!("{}: {path} twice: panic", m.name)),
-                Ok(Ok(_)) => counts
-                    .failures
-                    .push(format!("{}: {path} twice: accepted", m.name)),
-                Ok(Err(e)) => {
-                    counts.rejected += 1;
-                    if !e.is_input() || !e.to_string().contains(key) {
-                        counts
-                            .failures
-                            .push(format!("{}: {path} twice: {e}", m.name));
+        let mut n_fields = 0;
+        for base in &bases {
+            let mut fields = Vec::new();
+            leaves(base, "", &mut fields);
+            n_fields += fields.len();
+            for (path, value) in &fields {
+                for (label, bad) in hostile(value) {
+                    let mut doc = base.clone();
+                    set(&mut doc, path, Some(bad));
+                    check_case(m.name, label, doc, path, &mut counts);
+                }
+                if m.merge_defaults {
+                    // Missing: a partial file takes the default, so this must run.
+                    let mut doc = base.clone();
+                    set(&mut doc, path, None);
+                    check_case(m.name, "missing", doc, path, &mut counts);
+                }
+                // Written twice: a TOML error naming the key (fields of an
+                // array of tables are covered through its first table's keys).
+                if path.split('.').any(|p| p.parse::<usize>().is_ok()) {
+                    continue;
+                }
+                let (table, key) = path.rsplit_once('.').unwrap_or(("", path.as_str()));
+                let line = format!("{key} = {value}\n{key} = {value}\n");
+                let text = if table.is_empty() {
+                    line
+                } else {
+                    format!("[{table}]\n{line}")
+                };
+                counts.cases += 1;
+                match catch_unwind(|| Scenario::from_text(m.name, &text, "twice.toml")) {
+                    Err(_) => counts
+                        .failures
+                        .push(format!("{}: {path} twice: panic", m.name)),
+                    Ok(Ok(_)) => counts
+                        .failures
+                        .push(format!("{}: {path} twice: accepted", m.name)),
+                    Ok(Err(e)) => {
+                        counts.rejected += 1;
+                        if !e.is_input() || !e.to_string().contains(key) {
+                            counts
+                                .failures
+                                .push(format!("{}: {path} twice: {e}", m.name));
+                        }
                     }
                 }
             }
@@ -311,7 +352,7 @@ fn every_field_with_every_hostile_value() {
         eprintln!(
             "field matrix {}: {} fields, {} cases, {} rejected ({} without the field's name), {} ran, {} run errors, {} failures",
             m.name,
-            fields.len(),
+            n_fields,
             counts.cases,
             counts.rejected,
             counts.unnamed,

@@ -107,6 +107,11 @@ pub struct TimeResponse {
     pub samples: usize,
     /// Work counters of the run.
     pub stats: Stats,
+    /// Where the inertias and the mean mesh stiffness came from, when the
+    /// scenario gives a face width or a material (absent otherwise; filled by
+    /// [`crate::analysis::spur_pair`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<crate::scenario::spur_pair::DerivedInputs>,
     /// `t` [s] and every output (`dte` [m], `dte_velocity` [m/s],
     /// `dte_acceleration` [m/s²], `mesh_force` [N], `mesh_stiffness` [N/m],
     /// `contact` [-]: 1 drive flank, 0 apart, −1 back flank).
@@ -293,6 +298,7 @@ pub fn time_streamed(
         contact_loss_fraction: w.apart as f64 / w.n.max(1) as f64,
         samples: tee.samples,
         stats: outcome.stats,
+        inputs: None,
         series: Table::new(),
     })
 }

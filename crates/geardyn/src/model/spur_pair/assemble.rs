@@ -143,6 +143,7 @@ mod tests {
             fluctuating_torque: uniform(rng, 0.0, 20.0),
             fluctuating_frequency: uniform(rng, 0.0, 5e3),
             pinion_speed: scale(rng, e.pinion_speed),
+            stiffness_table: Vec::new(),
         }
     }
 

@@ -11,6 +11,9 @@ pub enum StiffnessShape {
     /// Rectangular wave of peak-to-peak `2 k_a` with mean `k_m`:
     /// `k_single = k_m − 2 k_a (ε − 1)`, `k_double = k_single + 2 k_a`.
     Rectangular,
+    /// Periodic linear interpolation of [`SpurPairParams::stiffness_table`]
+    /// (samples at `ψ_j = 2π j / n`); `k_m` is their mean.
+    Table,
 }
 
 /// Parameters of the spur pair, SI units.
@@ -54,6 +57,10 @@ pub struct SpurPairParams {
     pub fluctuating_frequency: f64,
     /// Pinion speed `Ω_1` [rad/s].
     pub pinion_speed: f64,
+    /// Tabulated `k(ψ)` [N/m] at `ψ_j = 2π j / n`, `n ≥ 2` (the `table`
+    /// shape; empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stiffness_table: Vec<f64>,
 }
 
 impl SpurPairParams {
@@ -84,6 +91,7 @@ impl SpurPairParams {
             fluctuating_torque: 0.0,
             fluctuating_frequency: 0.0,
             pinion_speed: 9000.0 * std::f64::consts::PI / 30.0,
+            stiffness_table: Vec::new(),
         }
     }
 
@@ -136,6 +144,7 @@ impl SpurPairParams {
         let (km, ka) = (self.mesh_stiffness_mean, self.mesh_stiffness_amplitude);
         match self.stiffness_shape {
             StiffnessShape::Harmonic => MeshStiffness::harmonic(km, ka),
+            StiffnessShape::Table => MeshStiffness::tabulated(self.stiffness_table.clone()),
             StiffnessShape::Rectangular => {
                 let single = km - 2.0 * ka * (self.contact_ratio - 1.0);
                 if !(single > 0.0) {
