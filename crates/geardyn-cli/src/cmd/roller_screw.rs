@@ -62,7 +62,7 @@ pub struct MeshStiffnessArgs {
     common: CommonArgs,
     /// Teeth of pinion and gear, `Z1,Z2`: any external pair instead of the
     /// roller screw's (the other gear options below apply then).
-    #[arg(long, value_delimiter = ',', num_args = 2, value_name = "Z1,Z2")]
+    #[arg(long, value_delimiter = ',', value_name = "Z1,Z2")]
     teeth: Option<Vec<u32>>,
     /// Normal module [mm].
     #[arg(long, default_value_t = 3.0)]
@@ -173,6 +173,12 @@ pub fn run(cmd: Command) -> Result<()> {
 /// Runs `geardyn mesh-stiffness`.
 pub fn run_mesh_stiffness(args: MeshStiffnessArgs) -> Result<()> {
     if let Some(teeth) = &args.teeth {
+        if teeth.len() != 2 {
+            return Err(crate::common::input_error(format!(
+                "--teeth: {} values given, expected two (Z1,Z2)",
+                teeth.len()
+            )));
+        }
         return run_gear_pair_stiffness(&args, [teeth[0], teeth[1]]);
     }
     analysis!(args.common, an::mesh_stiffness, write_mesh_stiffness);

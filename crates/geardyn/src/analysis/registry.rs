@@ -3,7 +3,7 @@
 //! the one entry point of the Python package and the study runner.
 use super::{apvsa, planetary, roller_screw, spur_pair};
 use crate::integrate::Monitor;
-use crate::scenario::load::{from_document, merge, parse_document, set_path, Override};
+use crate::scenario::load::{from_document, merge_scenario, parse_document, set_path, Override};
 use crate::table::{Table, Tables};
 use crate::{Error, Result};
 
@@ -140,7 +140,7 @@ impl Scenario {
     pub fn from_document(model: &str, document: toml::Table, label: &str) -> Result<Self> {
         let mut s = Self::example(model)?;
         if s.model.merge_defaults {
-            merge(&mut s.document, document);
+            merge_scenario(&mut s.document, document);
         } else {
             s.document = document;
         }

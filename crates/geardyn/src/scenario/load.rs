@@ -168,6 +168,76 @@ pub fn merge(base: &mut toml::Table, partial: toml::Table) {
     }
 }
 
+/// Defaults that a partial file replaces by giving what they derive from:
+/// `(needs, derived)`: when the partial file gives, for every group of
+/// `needs`, at least one of its fields, each `derived` field it does not give
+/// is dropped from the defaults before [`merge`], so the model derives it
+/// (what the file gives wins; what it leaves out is derived, not defaulted).
+/// The spur pair's face width and material (docs/models/spur-pair.md):
+/// inertias from `face_width_mm` and a density, the mean mesh stiffness from
+/// `face_width_mm` and a Young's modulus, or from a stiffness table.
+pub const DERIVED_DEFAULTS: &[(&[&[&str]], &[&str])] = &[
+    (
+        &[
+            &["gears.face_width_mm"],
+            &["gears.material", "gears.density_kg_m3"],
+        ],
+        &["gears.pinion_inertia", "gears.gear_inertia"],
+    ),
+    (
+        &[
+            &["gears.face_width_mm"],
+            &["gears.material", "gears.youngs_modulus_gpa"],
+        ],
+        &["mesh.stiffness_mean"],
+    ),
+    (&[&["mesh.stiffness_table"]], &["mesh.stiffness_mean"]),
+];
+
+fn has_path(doc: &toml::Table, path: &str) -> bool {
+    let mut t = doc;
+    let mut parts = path.split('.').peekable();
+    while let Some(p) = parts.next() {
+        match (t.get(p), parts.peek()) {
+            (Some(_), None) => return true,
+            (Some(toml::Value::Table(inner)), Some(_)) => t = inner,
+            _ => return false,
+        }
+    }
+    false
+}
+
+fn remove_path(doc: &mut toml::Table, path: &str) {
+    match path.split_once('.') {
+        None => {
+            doc.remove(path);
+        }
+        Some((head, rest)) => {
+            if let Some(toml::Value::Table(inner)) = doc.get_mut(head) {
+                remove_path(inner, rest);
+            }
+        }
+    }
+}
+
+/// [`merge`] of a partial scenario onto a model's defaults, after dropping
+/// the defaults the partial file asks to derive ([`DERIVED_DEFAULTS`]).
+pub fn merge_scenario(base: &mut toml::Table, partial: toml::Table) {
+    for (needs, derived) in DERIVED_DEFAULTS {
+        if needs
+            .iter()
+            .all(|group| group.iter().any(|p| has_path(&partial, p)))
+        {
+            for d in derived.iter() {
+                if !has_path(&partial, d) {
+                    remove_path(base, d);
+                }
+            }
+        }
+    }
+    merge(base, partial);
+}
+
 /// Parses TOML text as a document, with errors that name the file, the line
 /// and column and, where the text shows it, the key.
 pub fn parse_document(text: &str, label: &str) -> Result<toml::Table> {
@@ -250,7 +320,7 @@ pub fn load<T: DeserializeOwned>(
     let mut doc = parse_document(defaults, "built-in defaults")?;
     let mut label = "built-in defaults".to_string();
     if let Some((text, name)) = file {
-        merge(&mut doc, parse_document(text, name)?);
+        merge_scenario(&mut doc, parse_document(text, name)?);
         label = name.to_string();
     }
     for o in overrides {
@@ -339,5 +409,30 @@ mod tests {
         );
         let e = set_path(&mut doc, "stage[7].x", toml::Value::Integer(5)).unwrap_err();
         assert!(e.to_string().contains("out of range"), "{e}");
+    }
+
+    /// A partial file that gives face width and material derives the
+    /// inertias and mean stiffness it leaves out, instead of taking the
+    /// defaults'; what it gives wins.
+    #[test]
+    fn face_width_and_material_replace_the_derivable_defaults() {
+        let partial = "[gears]\nface_width_mm = 20.0\nmaterial = \"steel\"\ngear_inertia = 1e-3\n";
+        let (s, _) =
+            load::<SpurPairScenario>(EXAMPLE_TOML, Some((partial, "p.toml")), &[]).unwrap();
+        assert_eq!(s.gears.pinion_inertia, None);
+        assert_eq!(s.gears.gear_inertia, Some(1e-3));
+        assert_eq!(s.mesh.stiffness_mean, None);
+        let d = s.derived_inputs().unwrap();
+        assert_eq!(d.mesh_stiffness_mean.source, "ISO 6336-1 Method B");
+        assert_eq!(d.gear_inertia.source, "given");
+        // Face width alone derives nothing: the defaults stay.
+        let (s, _) = load::<SpurPairScenario>(
+            EXAMPLE_TOML,
+            Some(("[gears]\nface_width_mm = 20.0\n", "p.toml")),
+            &[],
+        )
+        .unwrap();
+        assert_eq!(s.gears.pinion_inertia, Some(4.8769e-4));
+        assert_eq!(s.mesh.stiffness_mean, Some(3.0e8));
     }
 }

@@ -544,31 +544,32 @@ impl SpurPairScenario {
             }
             _ => None,
         };
-        let table = if self.mesh.stiffness_shape == StiffnessShape::Table {
-            let path = self.mesh.stiffness_table.as_deref().ok_or_else(|| {
-                crate::Error::Unsupported {
+        let table =
+            if self.mesh.stiffness_shape == StiffnessShape::Table {
+                let path = self.mesh.stiffness_table.as_deref().ok_or_else(|| {
+                    crate::Error::Unsupported {
                     field: "mesh.stiffness_table".into(),
                     value: String::new(),
                     expected:
                         "a CSV file (phase [-], stiffness [N/m]) with stiffness_shape = \"table\""
                             .into(),
                 }
-            })?;
-            if let Some(k) = self.mesh.stiffness_mean {
-                return Err(crate::Error::out_of_range(
-                    "mesh.stiffness_mean",
-                    k,
-                    "N/m",
-                    "left out with stiffness_shape = \"table\" (the table's mean is k_m)",
-                ));
-            }
-            let base = self.base_dir.clone().unwrap_or_else(|| ".".into());
-            let file =
-                super::housing::resolve_path(&base, path, "mesh.stiffness_table", "scenario")?;
-            read_stiffness_table(&file)?
-        } else {
-            Vec::new()
-        };
+                })?;
+                if let Some(k) = self.mesh.stiffness_mean {
+                    return Err(crate::Error::out_of_range(
+                        "mesh.stiffness_mean",
+                        k,
+                        "N/m",
+                        "left out with stiffness_shape = \"table\" (the table's mean is k_m)",
+                    ));
+                }
+                let base = self.base_dir.clone().unwrap_or_else(|| ".".into());
+                let file =
+                    super::housing::resolve_path(&base, path, "mesh.stiffness_table", "scenario")?;
+                read_stiffness_table(&file)?
+            } else {
+                Vec::new()
+            };
         let mesh_stiffness_mean = match (self.mesh.stiffness_mean, derived_k) {
             _ if !table.is_empty() => InputSource {
                 value: table.iter().sum::<f64>() / table.len() as f64,

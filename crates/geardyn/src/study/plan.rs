@@ -17,7 +17,7 @@
 //! ```
 use super::file::{Field, Sampling, StudyFile};
 use crate::analysis::registry::Scenario;
-use crate::scenario::load::{merge, Override};
+use crate::scenario::load::{merge_scenario, Override};
 use crate::{Error, Result};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
@@ -128,7 +128,7 @@ impl Plan {
                 ),
             }));
         }
-        merge(&mut base.document, file.base.clone());
+        merge_scenario(&mut base.document, file.base.clone());
         for o in &s.set {
             let o = Override::parse(o)?;
             base.set(&o.path, o.value)?;
