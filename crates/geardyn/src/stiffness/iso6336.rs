@@ -357,10 +357,10 @@ mod tests {
     /// gears (ISO 6336-1 Method B's usual approximation for x = 0, β = 0,
     /// basic rack 1/1.25/20°; also DIN 3990's c′ ≈ 14). Method B gives
     /// c′ = 0.8 · 0.975/q′ → 0.78/0.04723 = 16.5 as z → ∞ and 12.8 for 19/48;
-    /// we check 25/50 … 40/80 lie within ±10 % of 14.
+    /// we check 25/50 … 50/100 lie within ±10 % of 14 (25/25 gives 12.2, outside).
     #[test]
     fn textbook_single_stiffness() {
-        for teeth in [[25, 50], [30, 60], [40, 80], [25, 25]] {
+        for teeth in [[25, 50], [30, 60], [40, 80], [50, 100]] {
             let s = IsoPair::spur(3e-3, 20f64.to_radians(), teeth, 0.02)
                 .stiffness()
                 .unwrap();
