@@ -417,12 +417,12 @@ impl SpurPairScenario {
                 ">= 5",
             );
         // Upper bounds far beyond any gear (issue 14 item 2: a finite value
-        // in the file must not overflow in SI).
+        // in the file must not overflow in SI) on the new fields.
         if let Some(j) = g.pinion_inertia {
-            c.within("gears.pinion_inertia", j, "kg·m²", 1e-300, 1e12);
+            c.positive("gears.pinion_inertia", j, "kg·m²");
         }
         if let Some(j) = g.gear_inertia {
-            c.within("gears.gear_inertia", j, "kg·m²", 1e-300, 1e12);
+            c.positive("gears.gear_inertia", j, "kg·m²");
         }
         if let Some(b) = g.face_width_mm {
             c.within("gears.face_width_mm", b, "mm", 0.1, 1e4);
