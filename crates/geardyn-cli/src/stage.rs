@@ -11,6 +11,11 @@
 //! symbolic link planted at a destination name; it never writes through it.
 //! On an error, SIGINT or SIGTERM, [`abort_all`] removes the staging folders;
 //! stale ones of dead processes are removed the next time `DIR` is used.
+//! A kill -9 (no handler runs) therefore leaves `DIR`'s old set untouched
+//! and at most one hidden, private staging folder with the partial files,
+//! which the next run into `DIR` removes. (A kill in the short commit itself
+//! can leave part of the new set beside the old; `summary.json`, removed
+//! first and renamed last, is then absent: the folder claims no complete set.)
 use anyhow::{Context, Result};
 use std::collections::hash_map::RandomState;
 use std::hash::{BuildHasher, Hasher};
@@ -259,7 +264,8 @@ pub fn abort_all() {
     }
 }
 
-/// Removes the staging folders and exits on SIGINT (130) and SIGTERM (143)
+/// Removes the staging folders and exits 130 on SIGINT and on SIGTERM (the
+/// `ctrlc` handler does not tell the two apart)
 /// (the handler runs on its own thread, so it may take the lock and touch files).
 pub fn install_signal_handlers() {
     let _ = ctrlc::set_handler(|| {

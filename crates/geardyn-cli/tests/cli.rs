@@ -271,9 +271,134 @@ fn modes_compare_reads_geardyns_own_modes_csv() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["max_rel_error"].as_f64().unwrap(), 0.0);
     let mac = v["mac"].as_array().unwrap();
+    let mut off = 0.0_f64;
     for (i, row) in mac.iter().enumerate() {
         let d = row[i].as_f64().unwrap();
         assert!((d - 1.0).abs() < 1e-9, "MAC[{i}][{i}] = {d}");
+        for (j, x) in row.as_array().unwrap().iter().enumerate() {
+            if j != i {
+                off = off.max(x.as_f64().unwrap());
+            }
+        }
+    }
+    // Two different modes: their MAC is small once the descriptor columns
+    // are not read as coordinates (issue 14 item 4 measured 0.96 with them).
+    eprintln!("largest MAC of two different modes: {off}");
+    assert!(off < MAC_DIFFERENT, "largest off-diagonal MAC {off}");
+}
+
+/// Bound on the MAC of two different modes of the planetary example in the
+/// round trip above (measured largest: see the test's output).
+const MAC_DIFFERENT: f64 = 0.5;
+
+/// Issue 14 item 7: results carry no wall-clock numbers, so two identical
+/// runs of `apvsa identify` and `planetary time` (shortened) write
+/// byte-identical `summary.json` files.
+#[test]
+fn identical_runs_write_identical_summaries() {
+    let dir = tmp("identical");
+    for (name, args) in [
+        (
+            "identify",
+            &[
+                "apvsa",
+                "identify",
+                "--set",
+                "identify.duration=0.2",
+            ][..],
+        ),
+        (
+            "planetary",
+            &[
+                "planetary",
+                "time",
+                "--set",
+                "time.t_end_s=0.05",
+                "--set",
+                "time.steady_after_s=0.02",
+            ][..],
+        ),
+    ] {
+        let mut summaries = Vec::new();
+        for run in ["a", "b"] {
+            let out = dir.join(format!("{name}-{run}"));
+            let mut a = args.to_vec();
+            a.extend(["-o", out.to_str().unwrap()]);
+            let o = geardyn(&a);
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+            summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+        }
+        assert!(!summaries[0].is_empty(), "{name}");
+        assert!(summaries[0] == summaries[1], "{name}: the two summaries differ");
+        let text = String::from_utf8(summaries.remove(0)).unwrap();
+        for word in ["elapsed", "wall", "seconds_taken", "runtime"] {
+            assert!(!text.contains(word), "{name}: `{word}` in summary.json");
+        }
+    }
+}
+
+/// `identify --data`: a CSV error names the CSV (not the scenario file),
+/// the row and the column; exit 2.
+#[test]
+fn identify_csv_errors_name_the_csv_row_and_column() {
+    let dir = tmp("identify-csv");
+    let out = dir.join("sim");
+    // The simulated record of a short run is written as data.csv: a valid
+    // --data file to break.
+    let o = geardyn(&[
+        "apvsa",
+        "identify",
+        "--set",
+        "identify.duration=0.05",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let good = std::fs::read_to_string(out.join("data.csv")).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    assert!(lines.len() > 200, "{} rows", lines.len());
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let with_row = |row: usize, cell: usize, value: &str| {
+        let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+        let mut cells: Vec<String> = l[row - 1].split(',').map(String::from).collect();
+        cells[cell] = value.into();
+        l[row - 1] = cells.join(",");
+        l.join("\n") + "\n"
+    };
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (file, text, needles) in [
+        (
+            "word.csv",
+            with_row(7, column("omega_ring"), "fast"),
+            vec!["word.csv", "row 7", "omega_ring"],
+        ),
+        (
+            "nan.csv",
+            with_row(9, column("spring_torque"), "NaN"),
+            vec!["nan.csv", "row 9", "spring_torque", "finite"],
+        ),
+        (
+            "gap.csv",
+            with_row(50, column("t"), "1.0"),
+            vec!["gap.csv", "row 50", "column t"],
+        ),
+        (
+            "short.csv",
+            lines[..20].join("\n") + "\n",
+            vec!["short.csv", "rows"],
+        ),
+    ] {
+        let p = dir.join(file);
+        std::fs::write(&p, text).unwrap();
+        let o = geardyn(&[
+            "apvsa",
+            "identify",
+            "--data",
+            p.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_input_error(&o, &needles);
+        assert!(!stderr(&o).contains("built-in defaults"), "{}", stderr(&o));
     }
 }
 
@@ -417,6 +542,147 @@ fn an_interrupted_run_leaves_no_staging_or_temporary_files() {
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert_eq!(names_in(&out), Vec::<String>::new());
+}
+
+/// The visible entries of `dir` (names not starting with `.`) with their bytes.
+fn visible_set(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    names_in(dir)
+        .into_iter()
+        .filter(|n| !n.starts_with('.'))
+        .map(|n| (n.clone(), std::fs::read(dir.join(&n)).unwrap()))
+        .collect()
+}
+
+/// Writes a complete short `spur-pair time` set into `out` (the "old set"
+/// that an interrupted run must leave as it was).
+fn old_set(out: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let o = geardyn(&[
+        "spur-pair",
+        "time",
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "run.duration=0.004",
+        "--set",
+        "run.steady_state_from=0.002",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let set = visible_set(out);
+    let names: Vec<&str> = set.iter().map(|(n, _)| n.as_str()).collect();
+    assert!(
+        names.contains(&"time.csv") && names.contains(&"summary.json"),
+        "{names:?}"
+    );
+    set
+}
+
+/// Starts a long `spur-pair time -o out` (20 s at the default 200 kHz: far
+/// longer than the test waits) and returns once its `time.csv` is streaming
+/// into the staging folder (a staged file holds data). Returns the child
+/// and the staging folder.
+#[cfg(unix)]
+fn streaming_run(out: &std::path::Path) -> (std::process::Child, PathBuf) {
+    let child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(["spur-pair", "time", "-o", out.to_str().unwrap()])
+        .args([
+            "--set",
+            "run.duration=20.0",
+            "--set",
+            "run.steady_state_from=0.1",
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    loop {
+        assert!(t0.elapsed().as_secs() < 120, "no streamed data appeared");
+        let staging = names_in(out)
+            .into_iter()
+            .find(|n| n.starts_with(".geardyn-staging-"))
+            .map(|n| out.join(n));
+        if let Some(st) = staging {
+            let streamed = std::fs::read_dir(&st).is_ok_and(|mut r| {
+                r.any(|e| {
+                    e.and_then(|e| e.metadata())
+                        .is_ok_and(|m| m.is_file() && m.len() > 0)
+                })
+            });
+            if streamed {
+                return (child, st);
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// kill -9 while `time.csv` streams (no handler can run): the output folder
+/// still holds exactly the complete old set; what the run left is one hidden
+/// staging folder, private to the user (mode 0700), holding the partial
+/// files; the next run into the folder removes it (its process is gone) and
+/// commits a complete new set.
+#[cfg(unix)]
+#[test]
+fn a_killed_run_leaves_the_old_set_and_a_private_staging_folder_the_next_run_removes() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tmp("sigkill");
+    let out = dir.join("out");
+    let before = old_set(&out);
+    let (mut child, staging) = streaming_run(&out);
+    let k = Command::new("kill")
+        .args(["-KILL", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), None, "killed by a signal: {status:?}");
+    assert_eq!(visible_set(&out), before, "the old set changed");
+    let hidden: Vec<String> = names_in(&out)
+        .into_iter()
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    let staging_name = staging.file_name().unwrap().to_string_lossy().to_string();
+    assert_eq!(hidden, vec![staging_name], "only the staging folder is left");
+    let mode = std::fs::metadata(&staging).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o700, "staging folder mode {mode:o}");
+    // The next run: the dead process's staging folder goes, a new set lands.
+    let after = old_set(&out);
+    assert_eq!(
+        names_in(&out).iter().filter(|n| n.starts_with('.')).count(),
+        0,
+        "{:?}",
+        names_in(&out)
+    );
+    assert_eq!(
+        after.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        before.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+}
+
+/// SIGTERM (like SIGINT) while `time.csv` streams: the handler removes the
+/// staging folder and exits 130; the output folder holds exactly the old set.
+#[cfg(unix)]
+#[test]
+fn a_terminated_run_removes_its_staging_folder_and_keeps_the_old_set() {
+    for (signal, name) in [("-TERM", "sigterm"), ("-INT", "sigint-set")] {
+        let dir = tmp(name);
+        let out = dir.join("out");
+        let before = old_set(&out);
+        let (mut child, _) = streaming_run(&out);
+        let k = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(k.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}: {status:?}");
+        assert_eq!(visible_set(&out), before, "{signal}: the old set changed");
+        assert_eq!(
+            names_in(&out).len(),
+            before.len(),
+            "{signal}: {:?}",
+            names_in(&out)
+        );
+    }
 }
 
 /// Issue 14 item 3, the exit-code contract both ways: a step-limited run

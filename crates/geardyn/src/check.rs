@@ -47,6 +47,7 @@ impl Checker {
     /// `lo ≤ value ≤ hi`.
     pub fn within(&mut self, field: &str, value: f64, unit: &str, lo: f64, hi: f64) -> &mut Self {
         if !(value >= lo && value <= hi) {
+            let (lo, hi) = (crate::error::show(lo), crate::error::show(hi));
             self.fail(field, value, unit, &format!("in [{lo}, {hi}]"));
         }
         self

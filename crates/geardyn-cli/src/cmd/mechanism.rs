@@ -2,7 +2,8 @@
 //! any mechanism written in the model language (`docs/mechanisms.md`). The
 //! command parses, calls the library analysis, serialises and draws.
 use crate::common::{info, input_error, lib_error, out_dir, read_text, Bar, CommonArgs};
-use crate::output::{emit_json, write_result};
+use crate::output::{emit_json, write_json, write_result, CsvStream};
+use geardyn::integrate::Discard;
 use crate::plot::{line_plot, Series};
 use anyhow::Result;
 use geardyn::model::mechanism::{
@@ -74,11 +75,31 @@ pub fn run(cmd: Command) -> Result<()> {
         Command::Time { common } => {
             let (file, label) = load(&common)?;
             let dir = out_dir(&common)?;
-            let r = mechanism::time(&file, &Bar::new()).map_err(lib_error(&label))?;
-            if let Some(d) = &dir {
-                write_time(d, &r)?;
-                info(format!("wrote {}", d.display()));
-            }
+            let r = match &dir {
+                // Streamed to time.csv (issue 14 item 6): memory does not
+                // grow with the duration; the plots draw the stream's kept rows.
+                Some(d) => {
+                    let run = file.validate_run().map_err(lib_error(&label))?;
+                    let names = mechanism::output_names(&file).map_err(lib_error(&label))?;
+                    let expected = (run.duration_s * run.sample_rate_hz).clamp(0.0, 1e9) as usize + 1;
+                    let mut csv = CsvStream::create(&d.join("time.csv"), &names, expected)?;
+                    let mut r = match mechanism::time_streamed(&file, &Bar::new(), &mut csv) {
+                        Ok(r) => r,
+                        // A failed write cancels the run: report the write error.
+                        Err(e) => {
+                            return Err(csv.take_error().unwrap_or_else(|| lib_error(&label)(e)))
+                        }
+                    };
+                    r.series = csv.plot_table();
+                    csv.finish()?;
+                    write_json(&d.join("summary.json"), &r)?;
+                    draw_time(d, &r)?;
+                    info(format!("wrote {}", d.display()));
+                    r
+                }
+                None => mechanism::time_streamed(&file, &Bar::new(), &mut Discard)
+                    .map_err(lib_error(&label))?,
+            };
             if common.json {
                 emit_json(&r)?;
             }
@@ -261,7 +282,7 @@ fn load(common: &CommonArgs) -> Result<(MechanismFile, String)> {
         geardyn::scenario::load::set_path(&mut doc, &o.path, o.value).map_err(input_error)?;
     }
     let label = format!("{label} (with --set)");
-    let file = geardyn::scenario::load::from_document(doc, &label).map_err(input_error)?;
+    let file = MechanismFile::from_document(doc, &label).map_err(input_error)?;
     Ok((file, label))
 }
 
@@ -279,9 +300,8 @@ pub fn write_modes(dir: &Path, r: &MechanismModes) -> Result<()> {
     )
 }
 
-/// `time.csv`, `summary.json`, one plot per output (the first 12).
-pub fn write_time(dir: &Path, r: &MechanismTime) -> Result<()> {
-    write_result(dir, r)?;
+/// One plot per output of `r.series` (the first 12).
+fn draw_time(dir: &Path, r: &MechanismTime) -> Result<()> {
     let t = r.series.column("t").unwrap_or(&[]).to_vec();
     for (name, values) in r.series.iter().skip(1).take(12) {
         line_plot(

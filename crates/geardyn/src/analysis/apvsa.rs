@@ -228,10 +228,34 @@ pub fn identification_data(cols: Vec<Vec<f64>>, label: &str) -> Result<Identific
     if cols[0].len() < 100 {
         return Err(err(format!("{} rows, need >= 100", cols[0].len())));
     }
+    // Every value finite (row r of the file is sample r − 2: row 1 is the header).
+    for (name, col) in IDENTIFY_CSV_COLUMNS.iter().zip(&cols) {
+        if let Some(k) = col.iter().position(|x| !x.is_finite()) {
+            return Err(err(format!(
+                "row {}, column {name}: {} is not a finite number",
+                k + 2,
+                col[k]
+            )));
+        }
+    }
     let step = cols[0][1] - cols[0][0];
     if !(step > 0.0) {
         return Err(err(format!(
-            "column t: step t[1] − t[0] = {step} s, must be > 0"
+            "row 3, column t: step t[1] − t[0] = {} s, must be > 0",
+            crate::error::show(step)
+        )));
+    }
+    // Uniform sampling: the filters step by `step`; each row's step may
+    // differ from it by 1 % (the decimal rounding of a written file), not
+    // more (a gap, a repeated or a reversed row).
+    let t = &cols[0];
+    if let Some(k) = (2..t.len()).find(|&k| !((t[k] - t[k - 1] - step).abs() <= 0.01 * step)) {
+        return Err(err(format!(
+            "row {}, column t: step t[{k}] − t[{}] = {} s, expected the first rows' step {} s (uniform sampling)",
+            k + 2,
+            k - 1,
+            crate::error::show(t[k] - t[k - 1]),
+            crate::error::show(step)
         )));
     }
     let mut it = cols.into_iter().skip(1);

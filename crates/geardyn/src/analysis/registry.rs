@@ -170,11 +170,20 @@ impl Scenario {
         toml::to_string(&self.document).unwrap_or_default()
     }
 
+    /// Every table of the model's built-in scenario is a table here too
+    /// ([`crate::scenario::load::check_tables`]: `drive = [1, 2]` is refused,
+    /// not read as the table's fields in order).
+    fn check_tables(&self) -> Result<()> {
+        let template = parse_document(self.model.defaults, "built-in defaults")?;
+        crate::scenario::load::check_tables(&template, &self.document, &self.label)
+    }
+
     /// Checks the document against the model's schema and the model's ranges
     /// without running anything.
     pub fn validate(&self) -> Result<()> {
         let d = self.document.clone();
         let l = &self.label;
+        self.check_tables()?;
         let r = match self.model.name {
             "spur-pair" => {
                 let s: crate::scenario::spur_pair::SpurPairScenario = from_document(d, l)?;
@@ -206,6 +215,7 @@ impl Scenario {
         let d = self.document.clone();
         let l = self.label.as_str();
         let name = self.model.name;
+        self.check_tables()?;
         if !self.model.analyses.contains(&analysis) {
             return Err(Error::Unsupported {
                 field: "analysis".into(),

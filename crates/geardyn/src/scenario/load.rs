@@ -221,20 +221,98 @@ fn key_at(text: &str, at: usize) -> Option<String> {
 }
 
 /// Deserialises `T` from a document, naming the failing field's dotted path.
+/// A hand-written reader below a path (a mechanism file's `[[element]]`)
+/// reports the rest of the path itself, as a message starting `.key: `; it is
+/// joined on (`element[2]` + `.stiffness_n_per_m: …`).
 pub fn from_document<T: DeserializeOwned>(doc: toml::Table, label: &str) -> Result<T> {
     serde_path_to_error::deserialize(doc).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let message = inner.message().replace('\n', " ");
+        let top = path.is_empty() || path == ".";
         Error::Scenario {
             file: label.to_string(),
-            message: if path.is_empty() || path == "." {
-                message
-            } else {
-                format!("{path}: {message}")
+            message: match message.strip_prefix('.') {
+                Some(rest) if top => rest.to_string(),
+                Some(_) => format!("{path}{message}"),
+                None if top => message,
+                None => format!("{path}: {message}"),
             },
         }
     })
+}
+
+/// Checks that every table of `template` (a model's built-in scenario) is a
+/// table in `doc` too, and every array of tables an array of tables, at any
+/// depth (issue 14 item 4): serde reads a struct from an array as well, so
+/// without this `drive = [1, 2]` would silently be `stiffness = 1, damping
+/// = 2`. The entries of an array of tables are checked against the tables
+/// of all the template's entries. Errors name `label` and the dotted path.
+pub fn check_tables(template: &toml::Table, doc: &toml::Table, label: &str) -> Result<()> {
+    check_tables_at(template, doc, "").map_err(|message| Error::Scenario {
+        file: label.to_string(),
+        message,
+    })
+}
+
+fn check_tables_at(
+    template: &toml::Table,
+    doc: &toml::Table,
+    at: &str,
+) -> std::result::Result<(), String> {
+    use toml::Value as V;
+    for (k, t) in template {
+        let path = if at.is_empty() {
+            k.clone()
+        } else {
+            format!("{at}.{k}")
+        };
+        let Some(v) = doc.get(k) else { continue };
+        match (t, v) {
+            (V::Table(t), V::Table(v)) => check_tables_at(t, v, &path)?,
+            (V::Table(_), other) => {
+                let hint = if path.contains('[') {
+                    String::new()
+                } else {
+                    format!(" (`[{path}]` or `{k} = {{ … }}`)")
+                };
+                return Err(format!(
+                    "{path}: invalid type: {}, expected a table{hint}",
+                    other.type_str()
+                ));
+            }
+            (V::Array(ts), v) if !ts.is_empty() && ts.iter().all(|x| x.is_table()) => {
+                let V::Array(entries) = v else {
+                    return Err(format!(
+                        "{path}: invalid type: {}, expected an array of tables (`[[{path}]]`)",
+                        v.type_str()
+                    ));
+                };
+                // One template holding every table-valued key of the entries.
+                let mut union = toml::Table::new();
+                for x in ts.iter().filter_map(|x| x.as_table()) {
+                    for (key, value) in x {
+                        if value.is_table() || value.is_array() {
+                            union.entry(key.clone()).or_insert_with(|| value.clone());
+                        }
+                    }
+                }
+                for (i, e) in entries.iter().enumerate() {
+                    match e {
+                        V::Table(e) => check_tables_at(&union, e, &format!("{path}[{i}]"))?,
+                        other => {
+                            return Err(format!(
+                                "{path}[{i}]: invalid type: {}, expected a table (`[[{path}]]`)",
+                                other.type_str()
+                            ))
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// The scenario of type `T`: `defaults` (built-in TOML), the file `text`
@@ -259,6 +337,7 @@ pub fn load<T: DeserializeOwned>(
     if !overrides.is_empty() {
         label = format!("{label} (with --set)");
     }
+    check_tables(&parse_document(defaults, "built-in defaults")?, &doc, &label)?;
     Ok((from_document(doc, &label)?, label))
 }
 

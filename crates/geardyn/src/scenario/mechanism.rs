@@ -210,8 +210,14 @@ pub enum MeshKindFile {
 }
 
 /// `[[element]]`, tagged by `type`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+///
+/// Read by a hand-written `Deserialize` (module `element_de`) rather than
+/// serde's internally tagged enum, which buffers the table and reports a type
+/// error without its key: every rejection names the dotted field
+/// (`element[2].stiffness_n_per_m`). The defaults below are those of the
+/// reader's per-type tables.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "kebab-case")]
 pub enum ElementFile {
     /// Gear mesh (spur or helical, external or internal).
     GearMesh {
@@ -228,7 +234,6 @@ pub enum ElementFile {
         /// Normal pressure angle [deg], in `(0, 45)`.
         pressure_angle_deg: f64,
         /// Helix angle at the pitch circle [deg], in `(−45, 45)`; sign: hand.
-        #[serde(default)]
         helix_angle_deg: f64,
         /// Direction from gear 1's centre to gear 2's [deg] (default: from the positions).
         centre_angle_deg: Option<f64>,
@@ -253,7 +258,6 @@ pub enum ElementFile {
         /// Pressure angle [deg], in `(0, 45)`.
         pressure_angle_deg: f64,
         /// Direction from the pinion centre to the rack pitch line [deg].
-        #[serde(default = "minus_ninety")]
         centre_angle_deg: f64,
         /// The contact law.
         #[serde(flatten)]
@@ -268,26 +272,20 @@ pub enum ElementFile {
         /// Supporting body (default: ground).
         on: Option<String>,
         /// Radial stiffness `k_x = k_y` [N/m] (or give `stiffness_x_n_per_m`, `stiffness_y_n_per_m`).
-        #[serde(default)]
         radial_stiffness_n_per_m: f64,
         /// `k_x` [N/m] (anisotropic; overrides the radial value).
         stiffness_x_n_per_m: Option<f64>,
         /// `k_y` [N/m].
         stiffness_y_n_per_m: Option<f64>,
         /// Axial stiffness `k_z` [N/m].
-        #[serde(default)]
         axial_stiffness_n_per_m: f64,
         /// Tilt stiffness `k_rx = k_ry` [N·m/rad].
-        #[serde(default)]
         tilt_stiffness_nm_per_rad: f64,
         /// Radial damping [N·s/m].
-        #[serde(default)]
         radial_damping_n_s_per_m: f64,
         /// Axial damping [N·s/m].
-        #[serde(default)]
         axial_damping_n_s_per_m: f64,
         /// Tilt damping [N·m·s/rad].
-        #[serde(default)]
         tilt_damping_nm_s_per_rad: f64,
     },
     /// Torsional shaft or coupling (with clearance).
@@ -301,10 +299,8 @@ pub enum ElementFile {
         /// Stiffness [N·m/rad], `≥ 0`.
         stiffness_nm_per_rad: f64,
         /// Damping [N·m·s/rad], `≥ 0`.
-        #[serde(default)]
         damping_nm_s_per_rad: f64,
         /// Half clearance [mrad], `≥ 0`.
-        #[serde(default)]
         clearance_mrad: f64,
     },
     /// Speed-controlled drive: the body held on its nominal motion by a coupling.
@@ -316,7 +312,6 @@ pub enum ElementFile {
         /// Coupling stiffness [N·m/rad], `≥ 0`.
         stiffness_nm_per_rad: f64,
         /// Coupling damping [N·m·s/rad], `≥ 0`.
-        #[serde(default)]
         damping_nm_s_per_rad: f64,
     },
     /// Torque-controlled drive.
@@ -328,7 +323,6 @@ pub enum ElementFile {
         /// Torque [N·m], finite.
         torque_nm: f64,
         /// Torque–speed slope [N·m·s/rad], `≥ 0`.
-        #[serde(default)]
         slope_nm_s_per_rad: f64,
     },
     /// Coulomb drag on a body's rotation.
@@ -357,13 +351,357 @@ pub enum ElementFile {
         /// Contact stiffness [N/m], `≥ 0`.
         stiffness_n_per_m: f64,
         /// Contact damping [N·s/m], `≥ 0`.
-        #[serde(default)]
         damping_n_s_per_m: f64,
     },
 }
 
 fn minus_ninety() -> f64 {
     -90.0
+}
+
+/// Reading `[[element]]` tables with every error at its dotted key.
+///
+/// serde's internally tagged enums (and `flatten`) buffer a table before
+/// reading it, so `serde_path_to_error` sees no keys inside it and a type
+/// error reads `invalid type: string, expected f64` without the field. Here
+/// the table is taken as a TOML value, its `type` picks one of the per-type
+/// tables below (the schema: fields, types and defaults), the contact-law keys
+/// of a gear mesh or rack are split off into a [`ContactFile`], and each part
+/// is read with the path tracked. Errors start with `.key.path: ` (a path
+/// below the element); [`super::load::from_document`] joins it to the
+/// element's own path (`element[2]` + `.stiffness_n_per_m`).
+mod element_de {
+    use super::{minus_ninety, ContactFile, ElementFile, GearFile, MeshKindFile};
+    use serde::de::{self, Deserializer, Visitor};
+    use serde::Deserialize;
+
+    /// The `type` values, in the order of [`ElementFile`]'s variants.
+    pub(super) const TYPES: [&str; 8] = [
+        "gear-mesh",
+        "rack-pinion",
+        "bearing",
+        "shaft",
+        "speed-drive",
+        "torque-drive",
+        "friction",
+        "lever",
+    ];
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct GearMesh {
+        name: String,
+        kind: MeshKindFile,
+        gear_1: GearFile,
+        gear_2: GearFile,
+        module_mm: f64,
+        pressure_angle_deg: f64,
+        #[serde(default)]
+        helix_angle_deg: f64,
+        centre_angle_deg: Option<f64>,
+        carrier: Option<String>,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct RackPinion {
+        name: String,
+        pinion: String,
+        pinion_teeth: u32,
+        rack: String,
+        module_mm: f64,
+        pressure_angle_deg: f64,
+        #[serde(default = "minus_ninety")]
+        centre_angle_deg: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Bearing {
+        name: String,
+        body: String,
+        on: Option<String>,
+        #[serde(default)]
+        radial_stiffness_n_per_m: f64,
+        stiffness_x_n_per_m: Option<f64>,
+        stiffness_y_n_per_m: Option<f64>,
+        #[serde(default)]
+        axial_stiffness_n_per_m: f64,
+        #[serde(default)]
+        tilt_stiffness_nm_per_rad: f64,
+        #[serde(default)]
+        radial_damping_n_s_per_m: f64,
+        #[serde(default)]
+        axial_damping_n_s_per_m: f64,
+        #[serde(default)]
+        tilt_damping_nm_s_per_rad: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Shaft {
+        name: String,
+        body_1: String,
+        body_2: Option<String>,
+        stiffness_nm_per_rad: f64,
+        #[serde(default)]
+        damping_nm_s_per_rad: f64,
+        #[serde(default)]
+        clearance_mrad: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct SpeedDrive {
+        name: String,
+        body: String,
+        stiffness_nm_per_rad: f64,
+        #[serde(default)]
+        damping_nm_s_per_rad: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct TorqueDrive {
+        name: String,
+        body: String,
+        torque_nm: f64,
+        #[serde(default)]
+        slope_nm_s_per_rad: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Friction {
+        name: String,
+        body: String,
+        torque_nm: f64,
+        velocity_width_rad_per_s: f64,
+    }
+
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Lever {
+        name: String,
+        body_1: String,
+        body_2: String,
+        arm_1_mm: f64,
+        arm_2_mm: f64,
+        stiffness_n_per_m: f64,
+        #[serde(default)]
+        damping_n_s_per_m: f64,
+    }
+
+    /// The field names of a struct's derived `Deserialize` (asked of it
+    /// through a deserializer that only records them).
+    pub(super) fn fields_of<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
+        struct Probe<'a>(&'a mut &'static [&'static str]);
+        impl<'de> Deserializer<'de> for Probe<'_> {
+            type Error = de::value::Error;
+            fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+                Err(de::Error::custom("not a struct"))
+            }
+            fn deserialize_struct<V: Visitor<'de>>(
+                self,
+                _: &'static str,
+                fields: &'static [&'static str],
+                _: V,
+            ) -> Result<V::Value, Self::Error> {
+                *self.0 = fields;
+                Err(de::Error::custom("fields recorded"))
+            }
+            serde::forward_to_deserialize_any! {
+                bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+                bytes byte_buf option unit unit_struct newtype_struct seq tuple
+                tuple_struct map enum identifier ignored_any
+            }
+        }
+        let mut fields: &'static [&'static str] = &[];
+        let _ = T::deserialize(Probe(&mut fields));
+        fields
+    }
+
+    /// `T` from a table, the error prefixed by its path below the element
+    /// (`.gear_1.teeth: invalid type: …`).
+    fn part<T: de::DeserializeOwned>(table: toml::Table) -> Result<T, String> {
+        serde_path_to_error::deserialize(table).map_err(|e| {
+            let path = e.path().to_string();
+            let message = e.into_inner().message().replace('\n', " ");
+            if path.is_empty() || path == "." {
+                message
+            } else {
+                format!(".{path}: {message}")
+            }
+        })
+    }
+
+    fn quoted(names: impl IntoIterator<Item = &'static str>) -> String {
+        names
+            .into_iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Takes the contact-law keys of a gear mesh or rack (the fields of
+    /// [`ContactFile`]) out of `table`, after checking that every key is
+    /// either one of them or one of the element's `own` fields. The
+    /// element's own fields are then read first, the contact law's second.
+    fn split_contact(
+        table: &mut toml::Table,
+        own: &'static [&'static str],
+    ) -> Result<toml::Table, String> {
+        let law = fields_of::<ContactFile>();
+        if let Some(k) = table
+            .keys()
+            .find(|k| !own.contains(&k.as_str()) && !law.contains(&k.as_str()))
+        {
+            return Err(format!(
+                "unknown field `{k}`, expected one of `type`, {}",
+                quoted(own.iter().chain(law).copied())
+            ));
+        }
+        let (law_keys, own_keys): (toml::Table, toml::Table) = std::mem::take(table)
+            .into_iter()
+            .partition(|(k, _)| law.contains(&k.as_str()));
+        *table = own_keys;
+        Ok(law_keys)
+    }
+
+    /// One `[[element]]` table (see the module's doc).
+    pub(super) fn element(value: toml::Value) -> Result<ElementFile, String> {
+        let mut table = match value {
+            toml::Value::Table(t) => t,
+            other => {
+                return Err(format!(
+                    "invalid type: {}, expected a table with `type` = one of {}",
+                    other.type_str(),
+                    quoted(TYPES)
+                ))
+            }
+        };
+        let kind = match table.remove("type") {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => {
+                return Err(format!(
+                    ".type: invalid type: {}, expected a string: one of {}",
+                    other.type_str(),
+                    quoted(TYPES)
+                ))
+            }
+            None => return Err(format!(".type: missing: one of {}", quoted(TYPES))),
+        };
+        Ok(match kind.as_str() {
+            "gear-mesh" => {
+                let law = split_contact(&mut table, fields_of::<GearMesh>())?;
+                let g: GearMesh = part(table)?;
+                ElementFile::GearMesh {
+                    name: g.name,
+                    kind: g.kind,
+                    gear_1: g.gear_1,
+                    gear_2: g.gear_2,
+                    module_mm: g.module_mm,
+                    pressure_angle_deg: g.pressure_angle_deg,
+                    helix_angle_deg: g.helix_angle_deg,
+                    centre_angle_deg: g.centre_angle_deg,
+                    carrier: g.carrier,
+                    contact: part(law)?,
+                }
+            }
+            "rack-pinion" => {
+                let law = split_contact(&mut table, fields_of::<RackPinion>())?;
+                let r: RackPinion = part(table)?;
+                ElementFile::RackPinion {
+                    name: r.name,
+                    pinion: r.pinion,
+                    pinion_teeth: r.pinion_teeth,
+                    rack: r.rack,
+                    module_mm: r.module_mm,
+                    pressure_angle_deg: r.pressure_angle_deg,
+                    centre_angle_deg: r.centre_angle_deg,
+                    contact: part(law)?,
+                }
+            }
+            "bearing" => {
+                let b: Bearing = part(table)?;
+                ElementFile::Bearing {
+                    name: b.name,
+                    body: b.body,
+                    on: b.on,
+                    radial_stiffness_n_per_m: b.radial_stiffness_n_per_m,
+                    stiffness_x_n_per_m: b.stiffness_x_n_per_m,
+                    stiffness_y_n_per_m: b.stiffness_y_n_per_m,
+                    axial_stiffness_n_per_m: b.axial_stiffness_n_per_m,
+                    tilt_stiffness_nm_per_rad: b.tilt_stiffness_nm_per_rad,
+                    radial_damping_n_s_per_m: b.radial_damping_n_s_per_m,
+                    axial_damping_n_s_per_m: b.axial_damping_n_s_per_m,
+                    tilt_damping_nm_s_per_rad: b.tilt_damping_nm_s_per_rad,
+                }
+            }
+            "shaft" => {
+                let s: Shaft = part(table)?;
+                ElementFile::Shaft {
+                    name: s.name,
+                    body_1: s.body_1,
+                    body_2: s.body_2,
+                    stiffness_nm_per_rad: s.stiffness_nm_per_rad,
+                    damping_nm_s_per_rad: s.damping_nm_s_per_rad,
+                    clearance_mrad: s.clearance_mrad,
+                }
+            }
+            "speed-drive" => {
+                let s: SpeedDrive = part(table)?;
+                ElementFile::SpeedDrive {
+                    name: s.name,
+                    body: s.body,
+                    stiffness_nm_per_rad: s.stiffness_nm_per_rad,
+                    damping_nm_s_per_rad: s.damping_nm_s_per_rad,
+                }
+            }
+            "torque-drive" => {
+                let t: TorqueDrive = part(table)?;
+                ElementFile::TorqueDrive {
+                    name: t.name,
+                    body: t.body,
+                    torque_nm: t.torque_nm,
+                    slope_nm_s_per_rad: t.slope_nm_s_per_rad,
+                }
+            }
+            "friction" => {
+                let f: Friction = part(table)?;
+                ElementFile::Friction {
+                    name: f.name,
+                    body: f.body,
+                    torque_nm: f.torque_nm,
+                    velocity_width_rad_per_s: f.velocity_width_rad_per_s,
+                }
+            }
+            "lever" => {
+                let l: Lever = part(table)?;
+                ElementFile::Lever {
+                    name: l.name,
+                    body_1: l.body_1,
+                    body_2: l.body_2,
+                    arm_1_mm: l.arm_1_mm,
+                    arm_2_mm: l.arm_2_mm,
+                    stiffness_n_per_m: l.stiffness_n_per_m,
+                    damping_n_s_per_m: l.damping_n_s_per_m,
+                }
+            }
+            other => {
+                return Err(format!(
+                    ".type: unknown variant `{other}`, expected one of {}",
+                    quoted(TYPES)
+                ))
+            }
+        })
+    }
+
+    impl<'de> Deserialize<'de> for ElementFile {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            element(toml::Value::deserialize(d)?).map_err(de::Error::custom)
+        }
+    }
 }
 
 /// `[[load]]`: a force (translations) or torque (rotations) on one coordinate.
@@ -496,6 +834,63 @@ pub struct SweepSection {
     pub steps_per_cycle: usize,
 }
 
+// Bounds far beyond any mechanism (issue 14), so that a finite value in the
+// file cannot overflow in SI, stall an integrator or reach the eigensolver
+// unnamed: every field is checked against one of these before a model is
+// built. Ranges as `(lowest nonzero magnitude, highest)`.
+/// Masses [kg]: 0 (no free translation) or in `[1e-9, 1e7]`.
+const MASS: (f64, f64) = (1e-9, 1e7);
+/// Inertias [kg·m²]: 0 (no free rotation) or in `[1e-15, 1e7]`.
+const INERTIA: (f64, f64) = (1e-15, 1e7);
+/// Linear and angular stiffnesses [N/m, N·m/rad]: `≤ 1e15`.
+const STIFFNESS: f64 = 1e15;
+/// Linear and angular damping [N·s/m, N·m·s/rad]: `≤ 1e12`.
+const DAMPING: f64 = 1e12;
+/// Positions, arms, modules [mm]: `|x| ≤ 1e6` (1 km).
+const LENGTH_MM: f64 = 1e6;
+/// Angles and phases [deg]: `|x| ≤ 3600`.
+const ANGLE_DEG: f64 = 3600.0;
+/// Forces and torques [N, N·m]: `|x| ≤ 1e9`.
+const LOAD: f64 = 1e9;
+/// Speeds [rpm]: `|x| ≤ 1e7`.
+const SPEED_RPM: f64 = 1e7;
+/// Frequencies [Hz]: `≤ 1e7`.
+const FREQUENCY_HZ: f64 = 1e7;
+/// Speed ratios [-]: `|x| ≤ 1e6`.
+const RATIO: f64 = 1e6;
+/// Teeth per gear: `≤ 10 000`.
+const TEETH: u32 = 10_000;
+/// Simulated time of `[run]` [s]: `≤ 1e6`.
+const DURATION_S: f64 = 1e6;
+/// Points per direction of a `[sweep]`: `≤ 100 000`.
+const SWEEP_POINTS: usize = 100_000;
+/// Transient and measured cycles per sweep point: `≤ 1e6` each.
+const SWEEP_CYCLES: usize = 1_000_000;
+/// Steps per cycle of a sweep: `≤ 1e6`.
+const SWEEP_STEPS: usize = 1_000_000;
+/// Modules [mm]: `≤ 1000`.
+const MODULE_MM: f64 = 1000.0;
+/// Half clearances of shafts [mrad]: `≤ 1e4`.
+const CLEARANCE_MRAD: f64 = 1e4;
+/// Half backlash, error amplitude [µm]: `≤ 1e6` (1 m).
+const LENGTH_UM: f64 = 1e6;
+
+/// `value` is 0 or its magnitude in `range` (`(lo, hi)`), else an error naming the field.
+fn zero_or_within(c: &mut Checker, field: &str, value: f64, unit: &str, range: (f64, f64)) {
+    let (lo, hi) = range;
+    c.require(
+        value == 0.0 || (value >= lo && value <= hi),
+        field,
+        value,
+        unit,
+        &format!(
+            "0 or in [{}, {}]",
+            crate::error::show(lo),
+            crate::error::show(hi)
+        ),
+    );
+}
+
 fn radians(x: f64) -> f64 {
     x * PI / 180.0
 }
@@ -510,7 +905,27 @@ impl MechanismFile {
     /// entry of `[[body]]`, `[[element]]`, `[[load]]` or `[[output]]` its index
     /// and the line of its header.
     pub fn parse(text: &str, file: &str) -> Result<Self> {
-        super::from_toml_str(text, file).map_err(|e| locate_entry(text, file).unwrap_or(e))
+        let doc = super::load::parse_document(text, file)?;
+        Self::from_document(doc, file).map_err(|e| match e {
+            Error::Scenario { file, message } => Error::Scenario {
+                message: match entry_line(text, &message) {
+                    Some(line) => format!("line {line}: {message}"),
+                    None => message,
+                },
+                file,
+            },
+            other => other,
+        })
+    }
+
+    /// Reads a parsed document (labelled `file` in errors): every table of
+    /// the gearbox example must be a table here too
+    /// ([`super::load::check_tables`]), then the schema, every error at its
+    /// dotted path (`element[2].stiffness_n_per_m`).
+    pub fn from_document(doc: toml::Table, file: &str) -> Result<Self> {
+        let template = super::load::parse_document(GEARBOX_TOML, "built-in defaults")?;
+        super::load::check_tables(&template, &doc, file)?;
+        super::load::from_document(doc, file)
     }
 
     /// The worked example `name` (`gearbox`, `rack-pinion`, `planetary`).
@@ -544,7 +959,13 @@ impl MechanismFile {
     /// harmonic load `frequency.0` at `frequency.1` [Hz] when given.
     pub fn build_with(&self, speed_rpm: f64, frequency: Option<(&str, f64)>) -> Result<Mechanism> {
         let mut c = Checker::new();
-        c.finite("mechanism.reference_speed_rpm", speed_rpm, "rpm")
+        c.within(
+            "mechanism.reference_speed_rpm",
+            speed_rpm,
+            "rpm",
+            -SPEED_RPM,
+            SPEED_RPM,
+        )
             .require(
                 !self.body.is_empty(),
                 "body",
@@ -554,17 +975,32 @@ impl MechanismFile {
             );
         for (i, b) in self.body.iter().enumerate() {
             let f = |n: &str| format!("body[{i}].{n}");
-            c.non_negative(&f("mass_kg"), b.mass_kg, "kg")
-                .non_negative(&f("polar_inertia_kgm2"), b.polar_inertia_kgm2, "kg·m²")
-                .non_negative(
-                    &f("diametral_inertia_kgm2"),
-                    b.diametral_inertia_kgm2,
-                    "kg·m²",
-                )
-                .finite(&f("position_mm[0]"), b.position_mm[0], "mm")
-                .finite(&f("position_mm[1]"), b.position_mm[1], "mm");
+            zero_or_within(&mut c, &f("mass_kg"), b.mass_kg, "kg", MASS);
+            zero_or_within(
+                &mut c,
+                &f("polar_inertia_kgm2"),
+                b.polar_inertia_kgm2,
+                "kg·m²",
+                INERTIA,
+            );
+            zero_or_within(
+                &mut c,
+                &f("diametral_inertia_kgm2"),
+                b.diametral_inertia_kgm2,
+                "kg·m²",
+                INERTIA,
+            );
+            for k in 0..2 {
+                c.within(
+                    &f(&format!("position_mm[{k}]")),
+                    b.position_mm[k],
+                    "mm",
+                    -LENGTH_MM,
+                    LENGTH_MM,
+                );
+            }
             if let Some(r) = b.speed_ratio {
-                c.finite(&f("speed_ratio"), r, "");
+                c.within(&f("speed_ratio"), r, "", -RATIO, RATIO);
             }
         }
         c.finish()?;
@@ -605,6 +1041,25 @@ impl MechanismFile {
                     )));
                 }
                 body = body.fixed(ax);
+            }
+            // Every free coordinate has its inertia (named as in the file).
+            for ax in Axis::ALL {
+                if !dofs.contains(ax) || b.fixed.iter().any(|x| x == ax.name()) {
+                    continue;
+                }
+                let (field, value, unit) = match ax {
+                    Axis::X | Axis::Y | Axis::Z => ("mass_kg", b.mass_kg, "kg"),
+                    Axis::RotZ => ("polar_inertia_kgm2", b.polar_inertia_kgm2, "kg·m²"),
+                    _ => ("diametral_inertia_kgm2", b.diametral_inertia_kgm2, "kg·m²"),
+                };
+                if !(value > 0.0) {
+                    return Err(Error::out_of_range(
+                        &f(field),
+                        value,
+                        unit,
+                        &format!("> 0: the body's {} is free", ax.name()),
+                    ));
+                }
             }
             let id = builder
                 .add_body(body)
@@ -650,10 +1105,13 @@ impl MechanismFile {
                 Some((n, hz)) if n == l.name => hz,
                 _ => l.frequency_hz,
             };
-            Checker::new()
-                .finite(&f(name), mean, unit)
-                .finite(&f("amplitude"), l.amplitude, unit)
-                .non_negative(&f("frequency_hz"), freq, "Hz")
+            let mut c = Checker::new();
+            for (k, v) in l.table_values.iter().flatten().enumerate() {
+                c.within(&f(&format!("table_values[{k}]")), *v, unit, -LOAD, LOAD);
+            }
+            c.within(&f(name), mean, unit, -LOAD, LOAD)
+                .within(&f("amplitude"), l.amplitude, unit, -LOAD, LOAD)
+                .within(&f("frequency_hz"), freq, "Hz", 0.0, FREQUENCY_HZ)
                 .require(
                     l.amplitude == 0.0 || freq > 0.0,
                     &f("frequency_hz"),
@@ -661,7 +1119,7 @@ impl MechanismFile {
                     "Hz",
                     "> 0 when amplitude is not 0",
                 )
-                .finite(&f("phase_deg"), l.phase_deg, "deg")
+                .within(&f("phase_deg"), l.phase_deg, "deg", -ANGLE_DEG, ANGLE_DEG)
                 .finish()?;
             let law = match (&l.table_times_s, &l.table_values) {
                 (Some(t), Some(v)) => TimeLaw::Tabulated {
@@ -817,13 +1275,26 @@ impl MechanismFile {
                 contact,
             } => {
                 Checker::new()
-                    .positive(&f("module_mm"), *module_mm, "mm")
+                    .require(
+                        *module_mm > 0.0 && *module_mm <= MODULE_MM,
+                        &f("module_mm"),
+                        *module_mm,
+                        "mm",
+                        "in (0, 1000]",
+                    )
                     .require(
                         *pressure_angle_deg > 0.0 && *pressure_angle_deg < 45.0,
                         &f("pressure_angle_deg"),
                         *pressure_angle_deg,
                         "deg",
                         "in (0, 45)",
+                    )
+                    .within(
+                        &f("centre_angle_deg"),
+                        centre_angle_deg.unwrap_or(0.0),
+                        "deg",
+                        -ANGLE_DEG,
+                        ANGLE_DEG,
                     )
                     .require(
                         helix_angle_deg.abs() < 45.0,
@@ -833,18 +1304,18 @@ impl MechanismFile {
                         "in (-45, 45)",
                     )
                     .require(
-                        gear_1.teeth >= 5,
+                        gear_1.teeth >= 5 && gear_1.teeth <= TEETH,
                         &f("gear_1.teeth"),
                         gear_1.teeth as f64,
                         "",
-                        ">= 5",
+                        "in [5, 10000]",
                     )
                     .require(
-                        gear_2.teeth >= 5,
+                        gear_2.teeth >= 5 && gear_2.teeth <= TEETH,
                         &f("gear_2.teeth"),
                         gear_2.teeth as f64,
                         "",
-                        ">= 5",
+                        "in [5, 10000]",
                     )
                     .require(
                         *kind == MeshKindFile::External || gear_1.teeth > gear_2.teeth,
@@ -853,15 +1324,19 @@ impl MechanismFile {
                         "",
                         "> gear_2.teeth for an internal mesh (gear_1 is the ring)",
                     )
-                    .finite(
+                    .within(
                         &f("gear_1.axial_position_mm"),
                         gear_1.axial_position_mm,
                         "mm",
+                        -LENGTH_MM,
+                        LENGTH_MM,
                     )
-                    .finite(
+                    .within(
                         &f("gear_2.axial_position_mm"),
                         gear_2.axial_position_mm,
                         "mm",
+                        -LENGTH_MM,
+                        LENGTH_MM,
                     )
                     .finish()?;
                 check_contact(contact, &f)?;
@@ -935,7 +1410,13 @@ impl MechanismFile {
                 contact,
             } => {
                 Checker::new()
-                    .positive(&f("module_mm"), *module_mm, "mm")
+                    .require(
+                        *module_mm > 0.0 && *module_mm <= MODULE_MM,
+                        &f("module_mm"),
+                        *module_mm,
+                        "mm",
+                        "in (0, 1000]",
+                    )
                     .require(
                         *pressure_angle_deg > 0.0 && *pressure_angle_deg < 45.0,
                         &f("pressure_angle_deg"),
@@ -944,13 +1425,19 @@ impl MechanismFile {
                         "in (0, 45)",
                     )
                     .require(
-                        *pinion_teeth >= 5,
+                        *pinion_teeth >= 5 && *pinion_teeth <= TEETH,
                         &f("pinion_teeth"),
                         *pinion_teeth as f64,
                         "",
-                        ">= 5",
+                        "in [5, 10000]",
                     )
-                    .finite(&f("centre_angle_deg"), *centre_angle_deg, "deg")
+                    .within(
+                        &f("centre_angle_deg"),
+                        *centre_angle_deg,
+                        "deg",
+                        -ANGLE_DEG,
+                        ANGLE_DEG,
+                    )
                     .finish()?;
                 check_contact(contact, &f)?;
                 let (kp, bp) = body(pinion, "pinion")?;
@@ -999,33 +1486,20 @@ impl MechanismFile {
                 let kx = stiffness_x_n_per_m.unwrap_or(*radial_stiffness_n_per_m);
                 let ky = stiffness_y_n_per_m.unwrap_or(*radial_stiffness_n_per_m);
                 Checker::new()
-                    .non_negative(&f("stiffness_x_n_per_m"), kx, "N/m")
-                    .non_negative(&f("stiffness_y_n_per_m"), ky, "N/m")
-                    .non_negative(
-                        &f("axial_stiffness_n_per_m"),
-                        *axial_stiffness_n_per_m,
+                    .within(
+                        &f("radial_stiffness_n_per_m"),
+                        *radial_stiffness_n_per_m,
                         "N/m",
+                        0.0,
+                        STIFFNESS,
                     )
-                    .non_negative(
-                        &f("tilt_stiffness_nm_per_rad"),
-                        *tilt_stiffness_nm_per_rad,
-                        "N·m/rad",
-                    )
-                    .non_negative(
-                        &f("radial_damping_n_s_per_m"),
-                        *radial_damping_n_s_per_m,
-                        "N·s/m",
-                    )
-                    .non_negative(
-                        &f("axial_damping_n_s_per_m"),
-                        *axial_damping_n_s_per_m,
-                        "N·s/m",
-                    )
-                    .non_negative(
-                        &f("tilt_damping_nm_s_per_rad"),
-                        *tilt_damping_nm_s_per_rad,
-                        "N·m·s/rad",
-                    )
+                    .within(&f("stiffness_x_n_per_m"), kx, "N/m", 0.0, STIFFNESS)
+                    .within(&f("stiffness_y_n_per_m"), ky, "N/m", 0.0, STIFFNESS)
+                    .within(&f("axial_stiffness_n_per_m"), *axial_stiffness_n_per_m, "N/m", 0.0, STIFFNESS)
+                    .within(&f("tilt_stiffness_nm_per_rad"), *tilt_stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
+                    .within(&f("radial_damping_n_s_per_m"), *radial_damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
+                    .within(&f("axial_damping_n_s_per_m"), *axial_damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
+                    .within(&f("tilt_damping_nm_s_per_rad"), *tilt_damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
                     .finish()?;
                 let (ka, ba) = body(on_body, "body")?;
                 let a = builder.body_dofs(ba)?;
@@ -1068,13 +1542,9 @@ impl MechanismFile {
                 clearance_mrad,
             } => {
                 Checker::new()
-                    .non_negative(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad")
-                    .non_negative(
-                        &f("damping_nm_s_per_rad"),
-                        *damping_nm_s_per_rad,
-                        "N·m·s/rad",
-                    )
-                    .non_negative(&f("clearance_mrad"), *clearance_mrad, "mrad")
+                    .within(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
+                    .within(&f("damping_nm_s_per_rad"), *damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
+                    .within(&f("clearance_mrad"), *clearance_mrad, "mrad", 0.0, CLEARANCE_MRAD)
                     .finish()?;
                 let (_, b1) = body(body_1, "body_1")?;
                 let r1 = rotation(builder, b1, "body_1")?;
@@ -1101,12 +1571,8 @@ impl MechanismFile {
                 damping_nm_s_per_rad,
             } => {
                 Checker::new()
-                    .non_negative(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad")
-                    .non_negative(
-                        &f("damping_nm_s_per_rad"),
-                        *damping_nm_s_per_rad,
-                        "N·m·s/rad",
-                    )
+                    .within(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
+                    .within(&f("damping_nm_s_per_rad"), *damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
                     .finish()?;
                 let (_, b) = body(driven, "body")?;
                 let r = rotation(builder, b, "body")?;
@@ -1127,8 +1593,8 @@ impl MechanismFile {
                 slope_nm_s_per_rad,
             } => {
                 Checker::new()
-                    .finite(&f("torque_nm"), *torque_nm, "N·m")
-                    .non_negative(&f("slope_nm_s_per_rad"), *slope_nm_s_per_rad, "N·m·s/rad")
+                    .within(&f("torque_nm"), *torque_nm, "N·m", -LOAD, LOAD)
+                    .within(&f("slope_nm_s_per_rad"), *slope_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
                     .finish()?;
                 let (_, b) = body(driven, "body")?;
                 let r = rotation(builder, b, "body")?;
@@ -1143,11 +1609,13 @@ impl MechanismFile {
                 velocity_width_rad_per_s,
             } => {
                 Checker::new()
-                    .non_negative(&f("torque_nm"), *torque_nm, "N·m")
-                    .positive(
+                    .within(&f("torque_nm"), *torque_nm, "N·m", 0.0, LOAD)
+                    .within(
                         &f("velocity_width_rad_per_s"),
                         *velocity_width_rad_per_s,
                         "rad/s",
+                        1e-9,
+                        1e6,
                     )
                     .finish()?;
                 let (_, b) = body(on_body, "body")?;
@@ -1169,10 +1637,10 @@ impl MechanismFile {
                 damping_n_s_per_m,
             } => {
                 Checker::new()
-                    .finite(&f("arm_1_mm"), *arm_1_mm, "mm")
-                    .finite(&f("arm_2_mm"), *arm_2_mm, "mm")
-                    .non_negative(&f("stiffness_n_per_m"), *stiffness_n_per_m, "N/m")
-                    .non_negative(&f("damping_n_s_per_m"), *damping_n_s_per_m, "N·s/m")
+                    .within(&f("arm_1_mm"), *arm_1_mm, "mm", -LENGTH_MM, LENGTH_MM)
+                    .within(&f("arm_2_mm"), *arm_2_mm, "mm", -LENGTH_MM, LENGTH_MM)
+                    .within(&f("stiffness_n_per_m"), *stiffness_n_per_m, "N/m", 0.0, STIFFNESS)
+                    .within(&f("damping_n_s_per_m"), *damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
                     .finish()?;
                 let (_, b1) = body(body_1, "body_1")?;
                 let (_, b2) = body(body_2, "body_2")?;
@@ -1214,7 +1682,13 @@ fn modal_mass(
 
 fn check_contact(c: &ContactFile, f: &dyn Fn(&str) -> String) -> Result<()> {
     Checker::new()
-        .positive(&f("stiffness_n_per_m"), c.stiffness_n_per_m, "N/m")
+        .require(
+            c.stiffness_n_per_m > 0.0 && c.stiffness_n_per_m <= STIFFNESS,
+            &f("stiffness_n_per_m"),
+            c.stiffness_n_per_m,
+            "N/m",
+            "in (0, 1e15]",
+        )
         .within(
             &f("stiffness_variation"),
             c.stiffness_variation,
@@ -1230,10 +1704,16 @@ fn check_contact(c: &ContactFile, f: &dyn Fn(&str) -> String) -> Result<()> {
             "in [1, 2)",
         )
         .within(&f("damping_ratio"), c.damping_ratio, "", 0.0, 1.0)
-        .non_negative(&f("backlash_um"), c.backlash_um, "µm")
-        .non_negative(&f("error_um"), c.error_um, "µm")
-        .finite(&f("error_phase_deg"), c.error_phase_deg, "deg")
-        .finite(&f("phase_deg"), c.phase_deg, "deg")
+        .within(&f("backlash_um"), c.backlash_um, "µm", 0.0, LENGTH_UM)
+        .within(&f("error_um"), c.error_um, "µm", 0.0, LENGTH_UM)
+        .within(
+            &f("error_phase_deg"),
+            c.error_phase_deg,
+            "deg",
+            -ANGLE_DEG,
+            ANGLE_DEG,
+        )
+        .within(&f("phase_deg"), c.phase_deg, "deg", -ANGLE_DEG, ANGLE_DEG)
         .finish()
 }
 
@@ -1282,40 +1762,20 @@ fn contact_law(
     })
 }
 
-/// The first array entry that does not deserialise on its own: `line L:
-/// element[i]: message`, `L` the line of that entry's `[[…]]` header.
-fn locate_entry(text: &str, file: &str) -> Option<Error> {
-    let table: toml::Table = toml::from_str(text).ok()?;
-    for key in ["body", "element", "load", "output"] {
-        let Some(toml::Value::Array(items)) = table.get(key) else {
-            continue;
-        };
-        for (i, item) in items.iter().enumerate() {
-            let error = match key {
-                "body" => item.clone().try_into::<BodyFile>().err(),
-                "element" => item.clone().try_into::<ElementFile>().err(),
-                "load" => item.clone().try_into::<LoadFile>().err(),
-                _ => item.clone().try_into::<OutputFile>().err(),
-            };
-            if let Some(e) = error {
-                let header = format!("[[{key}]]");
-                let line = text
-                    .lines()
-                    .enumerate()
-                    .filter(|(_, l)| l.trim_start().starts_with(&header))
-                    .nth(i)
-                    .map(|(n, _)| n + 1)?;
-                return Some(Error::Scenario {
-                    file: file.to_string(),
-                    message: format!(
-                        "line {line}: {key}[{i}]: {}",
-                        e.message().replace('\n', " ")
-                    ),
-                });
-            }
-        }
+/// The line of the `[[key]]` header of the entry a message starts with
+/// (`element[2].stiffness_n_per_m: …` → the line of the third `[[element]]`).
+fn entry_line(text: &str, message: &str) -> Option<usize> {
+    let (key, rest) = message.split_once('[')?;
+    if !["body", "element", "load", "output"].contains(&key) {
+        return None;
     }
-    None
+    let i: usize = rest.split_once(']')?.0.parse().ok()?;
+    let header = format!("[[{key}]]");
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with(&header))
+        .nth(i)
+        .map(|(n, _)| n + 1)
 }
 
 fn axis(name: &str, field: &str) -> Result<Axis> {
@@ -1334,8 +1794,35 @@ impl MechanismFile {
             .as_ref()
             .ok_or_else(|| Error::mechanism("[run] is missing (duration_s, sample_rate_hz)"))?;
         Checker::new()
-            .positive("run.duration_s", r.duration_s, "s")
+            .require(
+                r.duration_s > 0.0 && r.duration_s <= DURATION_S,
+                "run.duration_s",
+                r.duration_s,
+                "s",
+                "in (0, 1e6]",
+            )
             .positive("run.sample_rate_hz", r.sample_rate_hz, "Hz")
+            .require(
+                r.sample_rate_hz * r.duration_s >= 1.0,
+                "run.sample_rate_hz",
+                r.sample_rate_hz,
+                "Hz",
+                &format!(
+                    ">= 1/run.duration_s = {} Hz (at least two samples)",
+                    crate::error::show(1.0 / r.duration_s)
+                ),
+            )
+            .require(
+                r.sample_rate_hz * r.duration_s <= crate::integrate::MAX_SAMPLES as f64,
+                "run.sample_rate_hz",
+                r.sample_rate_hz,
+                "Hz",
+                &format!(
+                    "<= {:e} samples / run.duration_s = {} Hz",
+                    crate::integrate::MAX_SAMPLES as f64,
+                    crate::error::show(crate::integrate::MAX_SAMPLES as f64 / r.duration_s)
+                ),
+            )
             .require(
                 r.steady_from_s >= 0.0 && r.steady_from_s < r.duration_s,
                 "run.steady_from_s",
@@ -1351,12 +1838,27 @@ impl MechanismFile {
     pub fn validate_modes(&self) -> Result<()> {
         let mut c = Checker::new();
         for (i, s) in self.modes.frame_speeds_rpm.iter().enumerate() {
-            c.finite(&format!("modes.frame_speeds_rpm[{i}]"), *s, "rpm");
+            c.within(
+                &format!("modes.frame_speeds_rpm[{i}]"),
+                *s,
+                "rpm",
+                -SPEED_RPM,
+                SPEED_RPM,
+            );
         }
-        c.non_negative(
+        c.require(
+            self.modes.frame_speeds_rpm.len() <= 10_000,
+            "modes.frame_speeds_rpm",
+            self.modes.frame_speeds_rpm.len() as f64,
+            "entries",
+            "<= 10000 entries",
+        )
+        .within(
             "modes.instability_scan_rpm",
             self.modes.instability_scan_rpm,
             "rpm",
+            0.0,
+            SPEED_RPM,
         )
         .require(
             self.mechanism.frame.is_some()
@@ -1376,27 +1878,62 @@ impl MechanismFile {
             .sweep
             .as_ref()
             .ok_or_else(|| Error::mechanism("[sweep] is missing"))?;
-        let unit = match s.parameter {
-            SweepParameter::Speed => "rpm",
-            SweepParameter::LoadFrequency => "Hz",
+        let (unit, max) = match s.parameter {
+            SweepParameter::Speed => ("rpm", SPEED_RPM),
+            SweepParameter::LoadFrequency => ("Hz", FREQUENCY_HZ),
         };
+        // Both directions, every point, every cycle.
+        let steps = 2.0
+            * s.points as f64
+            * (s.transient_cycles as f64 + s.measured_cycles as f64)
+            * s.steps_per_cycle as f64;
         Checker::new()
             .positive("sweep.from", s.from, unit)
-            .require(s.to > s.from, "sweep.to", s.to, unit, "> sweep.from")
-            .require(s.points >= 2, "sweep.points", s.points as f64, "", ">= 2")
             .require(
-                s.measured_cycles >= 1,
+                s.to > s.from && s.to <= max,
+                "sweep.to",
+                s.to,
+                unit,
+                &format!("> sweep.from and <= {}", crate::error::show(max)),
+            )
+            .require(
+                (2..=SWEEP_POINTS).contains(&s.points),
+                "sweep.points",
+                s.points as f64,
+                "",
+                "in [2, 100000]",
+            )
+            .require(
+                s.transient_cycles <= SWEEP_CYCLES,
+                "sweep.transient_cycles",
+                s.transient_cycles as f64,
+                "",
+                "<= 1e6",
+            )
+            .require(
+                (1..=SWEEP_CYCLES).contains(&s.measured_cycles),
                 "sweep.measured_cycles",
                 s.measured_cycles as f64,
                 "",
-                ">= 1",
+                "in [1, 1e6]",
             )
             .require(
-                s.steps_per_cycle >= 16,
+                (16..=SWEEP_STEPS).contains(&s.steps_per_cycle),
                 "sweep.steps_per_cycle",
                 s.steps_per_cycle as f64,
                 "",
-                ">= 16",
+                "in [16, 1e6]",
+            )
+            .require(
+                steps <= crate::integrate::MAX_FIXED_STEPS,
+                "sweep.points",
+                s.points as f64,
+                "",
+                &format!(
+                    "with the cycles and steps_per_cycle: 2 × points × (transient_cycles + measured_cycles) × steps_per_cycle = {} <= {:e} steps",
+                    crate::error::show(steps),
+                    crate::integrate::MAX_FIXED_STEPS
+                ),
             )
             .require(
                 s.parameter != SweepParameter::Speed || s.mesh.is_some(),

@@ -157,14 +157,11 @@ struct Counts {
     failures: Vec<String>,
 }
 
-/// Models whose rejections do not all name the field yet: mechanism files'
-/// `[[element]]` tables are read through a tagged enum, and serde reports a
-/// type error inside one without the key (`element[4]: invalid type: string,
-/// expected f64`), and a 1e308 stiffness reaches the eigen-solver. Their
-/// unnamed messages are counted and printed, not failed; every other
-/// requirement (no panic, no hang, one line) holds for them too.
-/// (Issue 14 stays open for this.)
-const NAMING_NOT_YET: &[&str] = &["mechanism"];
+/// Models whose rejections do not all name the field yet (counted and
+/// printed, not failed). Empty: since mechanism files' `[[element]]` tables
+/// are read with their paths kept and their values bounded, every model's
+/// every rejection names its field.
+const NAMING_NOT_YET: &[&str] = &[];
 
 /// The outcome of one case, decided on its own thread.
 enum Outcome {

@@ -8,6 +8,7 @@ mod fem;
 mod field_matrix;
 mod fuzz;
 mod housing;
+mod malformed;
 mod mesh_stiffness;
 mod nonlinear;
 mod planetary;

@@ -1,6 +1,8 @@
 //! `mechanism time`: the time response of every `[[output]]`.
 use super::MechanismFile;
-use crate::integrate::{solve, DormandPrince, Method, Monitor, Monitored, Recorder, Span, Stats};
+use crate::integrate::{
+    solve, DormandPrince, Method, Monitor, Monitored, Observer, Recorder, Span, Stats,
+};
 use crate::signal::{series_stats, SeriesStats};
 use crate::system::assembly::OperatingPoint;
 use crate::system::StructuralSystem;
@@ -41,10 +43,132 @@ impl Tables for MechanismTime {
     }
 }
 
+/// The steady-window statistics of every output, accumulated sample by
+/// sample so that a streamed run holds no series (issue 14 item 6):
+/// ```text
+/// mean_j = Σ x_kj / n,   rms_ac_j = √( Σ (x_kj − K_j)² / n − (Σ (x_kj − K_j) / n)² )
+/// ```
+/// over the samples with `t_k ≥ steady_from_s`, with the shift `K_j` the
+/// window's first sample of output `j` (so that the one-pass variance does
+/// not cancel), and the range `min_j`, `max_j`. Sized once; `add` allocates
+/// nothing.
+#[derive(Debug, Clone)]
+struct SteadyWindow {
+    from: f64,
+    n: usize,
+    shift: Vec<f64>,
+    sum: Vec<f64>,
+    shifted: Vec<f64>,
+    shifted_sq: Vec<f64>,
+    min: Vec<f64>,
+    max: Vec<f64>,
+}
+
+impl SteadyWindow {
+    fn new(width: usize, from: f64) -> Self {
+        SteadyWindow {
+            from,
+            n: 0,
+            shift: vec![0.0; width],
+            sum: vec![0.0; width],
+            shifted: vec![0.0; width],
+            shifted_sq: vec![0.0; width],
+            min: vec![f64::INFINITY; width],
+            max: vec![f64::NEG_INFINITY; width],
+        }
+    }
+
+    fn add(&mut self, t: f64, outputs: &[f64]) {
+        if t < self.from - 1e-12 {
+            return;
+        }
+        if self.n == 0 {
+            for (k, x) in self.shift.iter_mut().zip(outputs) {
+                *k = *x;
+            }
+        }
+        self.n += 1;
+        for (j, &x) in outputs.iter().enumerate().take(self.sum.len()) {
+            let y = x - self.shift[j];
+            self.sum[j] += x;
+            self.shifted[j] += y;
+            self.shifted_sq[j] += y * y;
+            self.min[j] = self.min[j].min(x);
+            self.max[j] = self.max[j].max(x);
+        }
+    }
+
+    /// Output `j`'s statistics; NaN for an empty window.
+    fn stats(&self, j: usize) -> SeriesStats {
+        if self.n == 0 {
+            return series_stats(&[]);
+        }
+        let n = self.n as f64;
+        let m = self.shifted[j] / n;
+        SeriesStats {
+            min: self.min[j],
+            max: self.max[j],
+            mean: self.sum[j] / n,
+            rms_ac: (self.shifted_sq[j] / n - m * m).max(0.0).sqrt(),
+        }
+    }
+}
+
+/// Forwards each sample to a sink and to the steady-window statistics.
+struct Tee<'a> {
+    sink: &'a mut dyn Observer,
+    steady: SteadyWindow,
+}
+
+impl Observer for Tee<'_> {
+    fn observe(&mut self, t: f64, outputs: &[f64]) {
+        self.steady.add(t, outputs);
+        self.sink.observe(t, outputs);
+    }
+    fn cancelled(&self) -> bool {
+        self.sink.cancelled()
+    }
+}
+
 /// Time response of the mechanism of `file` (`[run]`, `[solver]`; without
-/// `[solver]`, Dormand–Prince at rtol 1e-7, atol 1e-12). A run that does not
-/// complete is [`Error::Run`] with its samples.
+/// `[solver]`, Dormand–Prince at rtol 1e-7, atol 1e-12), every sample kept
+/// in `series`. A run that does not complete is [`Error::Run`] with its
+/// samples. The statistics are [`time_streamed`]'s (the same one pass).
 pub fn time(file: &MechanismFile, monitor: &dyn Monitor) -> Result<MechanismTime> {
+    let run = file.validate_run()?;
+    let names = output_names(file)?;
+    let span = Span::new(0.0, run.duration_s, 1.0 / run.sample_rate_hz);
+    let mut recorder = Recorder::new(names, span.sample_count());
+    match time_streamed(file, monitor, &mut recorder) {
+        Ok(mut r) => {
+            r.series = Table::from_recorder(&recorder);
+            Ok(r)
+        }
+        Err(Error::Run { what, status, .. }) => Err(Error::Run {
+            what,
+            status,
+            samples: Box::new(Table::from_recorder(&recorder)),
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+/// The output columns of [`time`] after `t` (the `[[output]]` names, or
+/// every coordinate, velocity and acceleration without `[[output]]`).
+pub fn output_names(file: &MechanismFile) -> Result<Vec<String>> {
+    Ok(file.build()?.assembly.output_names())
+}
+
+/// [`time`] with the samples passed to `sink` as they are computed (in time
+/// order; columns [`output_names`]) instead of being kept: the memory of the
+/// run does not grow with its duration. The result's `series` is empty; its
+/// statistics equal [`time`]'s bit for bit. A sink that answers
+/// `cancelled()` stops the run (e.g. after a failed write).
+pub fn time_streamed(
+    file: &MechanismFile,
+    monitor: &dyn Monitor,
+    sink: &mut dyn Observer,
+) -> Result<MechanismTime> {
     let run = file.validate_run()?;
     let m = file.build()?;
     let a = &m.assembly;
@@ -78,38 +202,33 @@ pub fn time(file: &MechanismFile, monitor: &dyn Monitor) -> Result<MechanismTime
         }),
     };
     let span = Span::new(0.0, run.duration_s, 1.0 / run.sample_rate_hz);
-    let mut recorder = Recorder::new(a.output_names(), span.sample_count());
+    let names = a.output_names();
+    let mut tee = Tee {
+        steady: SteadyWindow::new(names.len(), run.steady_from_s),
+        sink,
+    };
     let outcome = {
         let mut obs = Monitored {
-            inner: &mut recorder,
+            inner: &mut tee,
             monitor,
             label: "mechanism",
         };
         solve(a, &method, &q0, &v0, &span, &mut obs)?
     };
-    let series = Table::from_recorder(&recorder);
     if !outcome.status.is_completed() {
         return Err(Error::Run {
             what: format!("mechanism {} time", m.name),
             status: outcome.status,
-            samples: Box::new(series),
+            samples: Box::new(Table::new()),
         });
     }
-    let from = recorder
-        .times
-        .iter()
-        .position(|t| *t >= run.steady_from_s - 1e-12)
-        .unwrap_or(recorder.len());
-    let steady = recorder
-        .names
+    let w = &tee.steady;
+    let steady = names
         .iter()
         .enumerate()
-        .map(|(j, name)| {
-            let c = recorder.column_at(j);
-            ColumnStats {
-                name: name.clone(),
-                stats: series_stats(&c[from.min(c.len())..]),
-            }
+        .map(|(j, name)| ColumnStats {
+            name: name.clone(),
+            stats: w.stats(j),
         })
         .collect();
     Ok(MechanismTime {
@@ -117,6 +236,55 @@ pub fn time(file: &MechanismFile, monitor: &dyn Monitor) -> Result<MechanismTime
         method: method.name(),
         steady,
         stats: outcome.stats,
-        series,
+        series: Table::new(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::{Discard, Silent};
+
+    /// The streamed run's statistics equal the recorded run's bit for bit
+    /// (one code path), and agree with the two-pass statistics of the
+    /// recorded columns (`series_stats`) to rounding; the streamed run
+    /// keeps no series.
+    #[test]
+    fn streamed_statistics_equal_the_recorded_runs() {
+        let mut f = MechanismFile::example("gearbox").unwrap();
+        let run = f.run.as_mut().unwrap();
+        run.duration_s = 0.02;
+        run.steady_from_s = 0.01;
+        let recorded = time(&f, &Silent).unwrap();
+        let streamed = time_streamed(&f, &Silent, &mut Discard).unwrap();
+        assert_eq!(streamed.series.rows(), 0);
+        assert!(recorded.series.rows() > 100);
+        assert_eq!(recorded.steady.len(), streamed.steady.len());
+        for (r, s) in recorded.steady.iter().zip(&streamed.steady) {
+            assert_eq!(r.name, s.name);
+            for (a, b) in [
+                (r.stats.mean, s.stats.mean),
+                (r.stats.rms_ac, s.stats.rms_ac),
+                (r.stats.min, s.stats.min),
+                (r.stats.max, s.stats.max),
+            ] {
+                assert_eq!(a.to_bits(), b.to_bits(), "{}", r.name);
+            }
+            let t = recorded.series.column("t").unwrap();
+            let from = t.iter().position(|x| *x >= 0.01 - 1e-12).unwrap();
+            let x = &recorded.series.column(&r.name).unwrap()[from..];
+            let two = series_stats(x);
+            let scale = two.max.abs().max(two.min.abs()).max(f64::MIN_POSITIVE);
+            assert_eq!(two.min, r.stats.min);
+            assert_eq!(two.max, r.stats.max);
+            assert!((two.mean - r.stats.mean).abs() <= 1e-12 * scale, "{}", r.name);
+            assert!(
+                (two.rms_ac - r.stats.rms_ac).abs() <= 1e-6 * two.rms_ac + 1e-12 * scale,
+                "{}: {} vs {}",
+                r.name,
+                two.rms_ac,
+                r.stats.rms_ac
+            );
+        }
+    }
 }
