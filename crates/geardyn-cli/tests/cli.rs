@@ -271,25 +271,29 @@ fn modes_compare_reads_geardyns_own_modes_csv() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["max_rel_error"].as_f64().unwrap(), 0.0);
     let mac = v["mac"].as_array().unwrap();
-    let mut off = 0.0_f64;
+    let mut off = Vec::new();
     for (i, row) in mac.iter().enumerate() {
         let d = row[i].as_f64().unwrap();
         assert!((d - 1.0).abs() < 1e-9, "MAC[{i}][{i}] = {d}");
         for (j, x) in row.as_array().unwrap().iter().enumerate() {
             if j != i {
-                off = off.max(x.as_f64().unwrap());
+                off.push(x.as_f64().unwrap());
             }
         }
     }
-    // Two different modes: their MAC is small once the descriptor columns
-    // are not read as coordinates (issue 14 item 4 measured 0.96 with them).
-    eprintln!("largest MAC of two different modes: {off}");
-    assert!(off < MAC_DIFFERENT, "largest off-diagonal MAC {off}");
+    // Two different modes: the unweighted MAC of two mass-orthogonal modes is
+    // not 0 in general (coordinates of different bodies and units), but
+    // modes of different symmetry classes are orthogonal outright: measured,
+    // the median pair of the 36 modes reads 3e-31 and the largest 0.64
+    // (modes 23 and 29). With the descriptor columns read as coordinates
+    // (issue 14 item 4) every pair shared them and read up to 0.96.
+    off.sort_by(f64::total_cmp);
+    let median = off[off.len() / 2];
+    let largest = off[off.len() - 1];
+    eprintln!("MAC of two different modes: median {median:e}, largest {largest}");
+    assert!(median < 1e-6, "median off-diagonal MAC {median}");
+    assert!(largest < 0.9, "largest off-diagonal MAC {largest}");
 }
-
-/// Bound on the MAC of two different modes of the planetary example in the
-/// round trip above (measured largest: see the test's output).
-const MAC_DIFFERENT: f64 = 0.5;
 
 /// Issue 14 item 7: results carry no wall-clock numbers, so two identical
 /// runs of `apvsa identify` and `planetary time` (shortened) write
@@ -300,12 +304,7 @@ fn identical_runs_write_identical_summaries() {
     for (name, args) in [
         (
             "identify",
-            &[
-                "apvsa",
-                "identify",
-                "--set",
-                "identify.duration=0.2",
-            ][..],
+            &["apvsa", "identify", "--set", "identify.duration=0.2"][..],
         ),
         (
             "planetary",
@@ -329,7 +328,10 @@ fn identical_runs_write_identical_summaries() {
             summaries.push(std::fs::read(out.join("summary.json")).unwrap());
         }
         assert!(!summaries[0].is_empty(), "{name}");
-        assert!(summaries[0] == summaries[1], "{name}: the two summaries differ");
+        assert!(
+            summaries[0] == summaries[1],
+            "{name}: the two summaries differ"
+        );
         let text = String::from_utf8(summaries.remove(0)).unwrap();
         for word in ["elapsed", "wall", "seconds_taken", "runtime"] {
             assert!(!text.contains(word), "{name}: `{word}` in summary.json");
@@ -390,13 +392,7 @@ fn identify_csv_errors_name_the_csv_row_and_column() {
     ] {
         let p = dir.join(file);
         std::fs::write(&p, text).unwrap();
-        let o = geardyn(&[
-            "apvsa",
-            "identify",
-            "--data",
-            p.to_str().unwrap(),
-            "--json",
-        ]);
+        let o = geardyn(&["apvsa", "identify", "--data", p.to_str().unwrap(), "--json"]);
         assert_input_error(&o, &needles);
         assert!(!stderr(&o).contains("built-in defaults"), "{}", stderr(&o));
     }
@@ -582,7 +578,7 @@ fn old_set(out: &std::path::Path) -> Vec<(String, Vec<u8>)> {
 /// and the staging folder.
 #[cfg(unix)]
 fn streaming_run(out: &std::path::Path) -> (std::process::Child, PathBuf) {
-    let child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
         .args(["spur-pair", "time", "-o", out.to_str().unwrap()])
         .args([
             "--set",
@@ -595,7 +591,11 @@ fn streaming_run(out: &std::path::Path) -> (std::process::Child, PathBuf) {
         .unwrap();
     let t0 = std::time::Instant::now();
     loop {
-        assert!(t0.elapsed().as_secs() < 120, "no streamed data appeared");
+        if t0.elapsed().as_secs() > 120 {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("no streamed data appeared");
+        }
         let staging = names_in(out)
             .into_iter()
             .find(|n| n.starts_with(".geardyn-staging-"))
@@ -641,7 +641,11 @@ fn a_killed_run_leaves_the_old_set_and_a_private_staging_folder_the_next_run_rem
         .filter(|n| n.starts_with('.'))
         .collect();
     let staging_name = staging.file_name().unwrap().to_string_lossy().to_string();
-    assert_eq!(hidden, vec![staging_name], "only the staging folder is left");
+    assert_eq!(
+        hidden,
+        vec![staging_name],
+        "only the staging folder is left"
+    );
     let mode = std::fs::metadata(&staging).unwrap().permissions().mode();
     assert_eq!(mode & 0o777, 0o700, "staging folder mode {mode:o}");
     // The next run: the dead process's staging folder goes, a new set lands.

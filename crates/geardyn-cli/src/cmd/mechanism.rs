@@ -3,9 +3,9 @@
 //! command parses, calls the library analysis, serialises and draws.
 use crate::common::{info, input_error, lib_error, out_dir, read_text, Bar, CommonArgs};
 use crate::output::{emit_json, write_json, write_result, CsvStream};
-use geardyn::integrate::Discard;
 use crate::plot::{line_plot, Series};
 use anyhow::Result;
+use geardyn::integrate::Discard;
 use geardyn::model::mechanism::{
     self, MechanismFile, MechanismModes, MechanismSweep, MechanismTime,
 };
@@ -81,7 +81,8 @@ pub fn run(cmd: Command) -> Result<()> {
                 Some(d) => {
                     let run = file.validate_run().map_err(lib_error(&label))?;
                     let names = mechanism::output_names(&file).map_err(lib_error(&label))?;
-                    let expected = (run.duration_s * run.sample_rate_hz).clamp(0.0, 1e9) as usize + 1;
+                    let expected =
+                        (run.duration_s * run.sample_rate_hz).clamp(0.0, 1e9) as usize + 1;
                     let mut csv = CsvStream::create(&d.join("time.csv"), &names, expected)?;
                     let mut r = match mechanism::time_streamed(&file, &Bar::new(), &mut csv) {
                         Ok(r) => r,

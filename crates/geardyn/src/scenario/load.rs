@@ -337,7 +337,11 @@ pub fn load<T: DeserializeOwned>(
     if !overrides.is_empty() {
         label = format!("{label} (with --set)");
     }
-    check_tables(&parse_document(defaults, "built-in defaults")?, &doc, &label)?;
+    check_tables(
+        &parse_document(defaults, "built-in defaults")?,
+        &doc,
+        &label,
+    )?;
     Ok((from_document(doc, &label)?, label))
 }
 

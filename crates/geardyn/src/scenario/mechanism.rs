@@ -966,13 +966,13 @@ impl MechanismFile {
             -SPEED_RPM,
             SPEED_RPM,
         )
-            .require(
-                !self.body.is_empty(),
-                "body",
-                0.0,
-                "",
-                ">= 1 [[body]] table",
-            );
+        .require(
+            !self.body.is_empty(),
+            "body",
+            0.0,
+            "",
+            ">= 1 [[body]] table",
+        );
         for (i, b) in self.body.iter().enumerate() {
             let f = |n: &str| format!("body[{i}].{n}");
             zero_or_within(&mut c, &f("mass_kg"), b.mass_kg, "kg", MASS);
@@ -1006,67 +1006,29 @@ impl MechanismFile {
         c.finish()?;
         // Bodies.
         let mut builder = AssemblyBuilder::new();
-        let mut ids = Vec::new();
-        for (i, b) in self.body.iter().enumerate() {
-            let f = |n: &str| format!("body[{i}].{n}");
-            let dofs = match &b.dofs {
-                DofsFile::Preset(p) => match p.as_str() {
-                    "torsional" => DofSet::TORSIONAL,
-                    "planar" => DofSet::PLANAR,
-                    "spatial" => DofSet::SPATIAL,
-                    other => {
-                        return Err(Error::mechanism(format!(
-                            "{} = {other:?}: must be \"torsional\", \"planar\", \"spatial\" or a list of axes",
-                            f("dofs")
-                        )))
-                    }
-                },
-                DofsFile::Axes(list) => {
-                    let axes = list
-                        .iter()
-                        .map(|a| axis(a, &f("dofs")))
-                        .collect::<Result<Vec<_>>>()?;
-                    DofSet::of(&axes)
-                }
+        let ids = self.add_bodies(&mut builder)?;
+        // The elements' values and references are checked before the
+        // kinematics, whose error would hide theirs (a NaN module or a
+        // missing body leaves a speed undetermined): a first pass builds
+        // every element on a scratch assembly at zero speeds, and its error
+        // is the one reported when the kinematics fail.
+        let checked = {
+            let mut scratch = AssemblyBuilder::new();
+            let ids = self.add_bodies(&mut scratch)?;
+            scratch.set_reference(TimeLaw::constant_speed(rpm(speed_rpm)))?;
+            let still = crate::model::mechanism::Kinematics {
+                ratios: vec![0.0; self.body.len()],
+                reference: 0,
             };
-            let mut body = Body::new(&b.name, dofs)
-                .with_mass(b.mass_kg)
-                .with_inertia(b.polar_inertia_kgm2, b.diametral_inertia_kgm2);
-            for a in &b.fixed {
-                let ax = axis(a, &f("fixed"))?;
-                if !dofs.contains(ax) {
-                    return Err(Error::mechanism(format!(
-                        "{} = {a:?}: the body has no such coordinate",
-                        f("fixed")
-                    )));
-                }
-                body = body.fixed(ax);
-            }
-            // Every free coordinate has its inertia (named as in the file).
-            for ax in Axis::ALL {
-                if !dofs.contains(ax) || b.fixed.iter().any(|x| x == ax.name()) {
-                    continue;
-                }
-                let (field, value, unit) = match ax {
-                    Axis::X | Axis::Y | Axis::Z => ("mass_kg", b.mass_kg, "kg"),
-                    Axis::RotZ => ("polar_inertia_kgm2", b.polar_inertia_kgm2, "kg·m²"),
-                    _ => ("diametral_inertia_kgm2", b.diametral_inertia_kgm2, "kg·m²"),
-                };
-                if !(value > 0.0) {
-                    return Err(Error::out_of_range(
-                        &f(field),
-                        value,
-                        unit,
-                        &format!("> 0: the body's {} is free", ax.name()),
-                    ));
-                }
-            }
-            let id = builder
-                .add_body(body)
-                .map_err(|e| Error::mechanism(format!("body[{i}] ({}): {e}", b.name)))?;
-            ids.push(id);
-        }
-        let kin = crate::model::mechanism::kinematics(self)?;
+            let mut records = Vec::new();
+            self.element.iter().enumerate().try_for_each(|(i, e)| {
+                self.add_element(&mut scratch, &ids, &still, i, e, &mut records)
+            })
+        };
+        let kin = match crate::model::mechanism::kinematics(self) {
+            Ok(k) => k,
+            Err(e) => return Err(checked.err().unwrap_or(e)),
+        };
         let reference_speed = rpm(speed_rpm);
         builder.set_reference(TimeLaw::constant_speed(reference_speed))?;
         // Elements.
@@ -1230,6 +1192,71 @@ impl MechanismFile {
             meshes,
             frame_rate,
         })
+    }
+
+    /// Adds every `[[body]]` to `builder`; their ids in file order.
+    fn add_bodies(&self, builder: &mut AssemblyBuilder) -> Result<Vec<BodyId>> {
+        let mut ids = Vec::new();
+        for (i, b) in self.body.iter().enumerate() {
+            let f = |n: &str| format!("body[{i}].{n}");
+            let dofs = match &b.dofs {
+                DofsFile::Preset(p) => match p.as_str() {
+                    "torsional" => DofSet::TORSIONAL,
+                    "planar" => DofSet::PLANAR,
+                    "spatial" => DofSet::SPATIAL,
+                    other => {
+                        return Err(Error::mechanism(format!(
+                            "{} = {other:?}: must be \"torsional\", \"planar\", \"spatial\" or a list of axes",
+                            f("dofs")
+                        )))
+                    }
+                },
+                DofsFile::Axes(list) => {
+                    let axes = list
+                        .iter()
+                        .map(|a| axis(a, &f("dofs")))
+                        .collect::<Result<Vec<_>>>()?;
+                    DofSet::of(&axes)
+                }
+            };
+            let mut body = Body::new(&b.name, dofs)
+                .with_mass(b.mass_kg)
+                .with_inertia(b.polar_inertia_kgm2, b.diametral_inertia_kgm2);
+            for a in &b.fixed {
+                let ax = axis(a, &f("fixed"))?;
+                if !dofs.contains(ax) {
+                    return Err(Error::mechanism(format!(
+                        "{} = {a:?}: the body has no such coordinate",
+                        f("fixed")
+                    )));
+                }
+                body = body.fixed(ax);
+            }
+            // Every free coordinate has its inertia (named as in the file).
+            for ax in Axis::ALL {
+                if !dofs.contains(ax) || b.fixed.iter().any(|x| x == ax.name()) {
+                    continue;
+                }
+                let (field, value, unit) = match ax {
+                    Axis::X | Axis::Y | Axis::Z => ("mass_kg", b.mass_kg, "kg"),
+                    Axis::RotZ => ("polar_inertia_kgm2", b.polar_inertia_kgm2, "kg·m²"),
+                    _ => ("diametral_inertia_kgm2", b.diametral_inertia_kgm2, "kg·m²"),
+                };
+                if !(value > 0.0) {
+                    return Err(Error::out_of_range(
+                        &f(field),
+                        value,
+                        unit,
+                        &format!("> 0: the body's {} is free", ax.name()),
+                    ));
+                }
+            }
+            let id = builder
+                .add_body(body)
+                .map_err(|e| Error::mechanism(format!("body[{i}] ({}): {e}", b.name)))?;
+            ids.push(id);
+        }
+        Ok(ids)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1495,11 +1522,41 @@ impl MechanismFile {
                     )
                     .within(&f("stiffness_x_n_per_m"), kx, "N/m", 0.0, STIFFNESS)
                     .within(&f("stiffness_y_n_per_m"), ky, "N/m", 0.0, STIFFNESS)
-                    .within(&f("axial_stiffness_n_per_m"), *axial_stiffness_n_per_m, "N/m", 0.0, STIFFNESS)
-                    .within(&f("tilt_stiffness_nm_per_rad"), *tilt_stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
-                    .within(&f("radial_damping_n_s_per_m"), *radial_damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
-                    .within(&f("axial_damping_n_s_per_m"), *axial_damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
-                    .within(&f("tilt_damping_nm_s_per_rad"), *tilt_damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
+                    .within(
+                        &f("axial_stiffness_n_per_m"),
+                        *axial_stiffness_n_per_m,
+                        "N/m",
+                        0.0,
+                        STIFFNESS,
+                    )
+                    .within(
+                        &f("tilt_stiffness_nm_per_rad"),
+                        *tilt_stiffness_nm_per_rad,
+                        "N·m/rad",
+                        0.0,
+                        STIFFNESS,
+                    )
+                    .within(
+                        &f("radial_damping_n_s_per_m"),
+                        *radial_damping_n_s_per_m,
+                        "N·s/m",
+                        0.0,
+                        DAMPING,
+                    )
+                    .within(
+                        &f("axial_damping_n_s_per_m"),
+                        *axial_damping_n_s_per_m,
+                        "N·s/m",
+                        0.0,
+                        DAMPING,
+                    )
+                    .within(
+                        &f("tilt_damping_nm_s_per_rad"),
+                        *tilt_damping_nm_s_per_rad,
+                        "N·m·s/rad",
+                        0.0,
+                        DAMPING,
+                    )
                     .finish()?;
                 let (ka, ba) = body(on_body, "body")?;
                 let a = builder.body_dofs(ba)?;
@@ -1542,9 +1599,27 @@ impl MechanismFile {
                 clearance_mrad,
             } => {
                 Checker::new()
-                    .within(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
-                    .within(&f("damping_nm_s_per_rad"), *damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
-                    .within(&f("clearance_mrad"), *clearance_mrad, "mrad", 0.0, CLEARANCE_MRAD)
+                    .within(
+                        &f("stiffness_nm_per_rad"),
+                        *stiffness_nm_per_rad,
+                        "N·m/rad",
+                        0.0,
+                        STIFFNESS,
+                    )
+                    .within(
+                        &f("damping_nm_s_per_rad"),
+                        *damping_nm_s_per_rad,
+                        "N·m·s/rad",
+                        0.0,
+                        DAMPING,
+                    )
+                    .within(
+                        &f("clearance_mrad"),
+                        *clearance_mrad,
+                        "mrad",
+                        0.0,
+                        CLEARANCE_MRAD,
+                    )
                     .finish()?;
                 let (_, b1) = body(body_1, "body_1")?;
                 let r1 = rotation(builder, b1, "body_1")?;
@@ -1571,8 +1646,20 @@ impl MechanismFile {
                 damping_nm_s_per_rad,
             } => {
                 Checker::new()
-                    .within(&f("stiffness_nm_per_rad"), *stiffness_nm_per_rad, "N·m/rad", 0.0, STIFFNESS)
-                    .within(&f("damping_nm_s_per_rad"), *damping_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
+                    .within(
+                        &f("stiffness_nm_per_rad"),
+                        *stiffness_nm_per_rad,
+                        "N·m/rad",
+                        0.0,
+                        STIFFNESS,
+                    )
+                    .within(
+                        &f("damping_nm_s_per_rad"),
+                        *damping_nm_s_per_rad,
+                        "N·m·s/rad",
+                        0.0,
+                        DAMPING,
+                    )
                     .finish()?;
                 let (_, b) = body(driven, "body")?;
                 let r = rotation(builder, b, "body")?;
@@ -1594,7 +1681,13 @@ impl MechanismFile {
             } => {
                 Checker::new()
                     .within(&f("torque_nm"), *torque_nm, "N·m", -LOAD, LOAD)
-                    .within(&f("slope_nm_s_per_rad"), *slope_nm_s_per_rad, "N·m·s/rad", 0.0, DAMPING)
+                    .within(
+                        &f("slope_nm_s_per_rad"),
+                        *slope_nm_s_per_rad,
+                        "N·m·s/rad",
+                        0.0,
+                        DAMPING,
+                    )
                     .finish()?;
                 let (_, b) = body(driven, "body")?;
                 let r = rotation(builder, b, "body")?;
@@ -1639,8 +1732,20 @@ impl MechanismFile {
                 Checker::new()
                     .within(&f("arm_1_mm"), *arm_1_mm, "mm", -LENGTH_MM, LENGTH_MM)
                     .within(&f("arm_2_mm"), *arm_2_mm, "mm", -LENGTH_MM, LENGTH_MM)
-                    .within(&f("stiffness_n_per_m"), *stiffness_n_per_m, "N/m", 0.0, STIFFNESS)
-                    .within(&f("damping_n_s_per_m"), *damping_n_s_per_m, "N·s/m", 0.0, DAMPING)
+                    .within(
+                        &f("stiffness_n_per_m"),
+                        *stiffness_n_per_m,
+                        "N/m",
+                        0.0,
+                        STIFFNESS,
+                    )
+                    .within(
+                        &f("damping_n_s_per_m"),
+                        *damping_n_s_per_m,
+                        "N·s/m",
+                        0.0,
+                        DAMPING,
+                    )
                     .finish()?;
                 let (_, b1) = body(body_1, "body_1")?;
                 let (_, b2) = body(body_2, "body_2")?;

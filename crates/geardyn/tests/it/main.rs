@@ -14,4 +14,5 @@ mod nonlinear;
 mod planetary;
 mod reference;
 mod roller_screw;
+mod streaming;
 mod study;

@@ -41,7 +41,10 @@ fn mechanism_element_errors_name_the_dotted_field() {
     // An element-level field of the second mesh.
     let text = GEARBOX_TOML.replacen("module_mm = 4.0", "module_mm = true", 1);
     let e = mechanism_error(&text);
-    assert!(e.contains("element[1].module_mm: invalid type: boolean"), "{e}");
+    assert!(
+        e.contains("element[1].module_mm: invalid type: boolean"),
+        "{e}"
+    );
     // Nested: a gear's teeth.
     let text = GEARBOX_TOML.replacen("teeth = 63", "teeth = -63", 1);
     let e = mechanism_error(&text);

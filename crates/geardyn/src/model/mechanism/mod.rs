@@ -21,7 +21,7 @@ pub use modes::{
     NamedValue,
 };
 pub use sweep::{sweep, MechanismSweep, SweepRecord};
-pub use time::{time, ColumnStats, MechanismTime};
+pub use time::{output_names, time, time_streamed, ColumnStats, MechanismTime};
 
 pub use crate::scenario::mechanism::MechanismFile;
 use crate::system::assembly::Assembly;
