@@ -577,6 +577,7 @@ fn old_set(out: &std::path::Path) -> Vec<(String, Vec<u8>)> {
 /// into the staging folder (a staged file holds data). Returns the child
 /// and the staging folder.
 #[cfg(unix)]
+#[allow(clippy::zombie_processes)] // the child is returned: every caller waits for it
 fn streaming_run(out: &std::path::Path) -> (std::process::Child, PathBuf) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
         .args(["spur-pair", "time", "-o", out.to_str().unwrap()])

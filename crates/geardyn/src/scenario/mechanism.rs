@@ -868,8 +868,9 @@ const SWEEP_POINTS: usize = 100_000;
 const SWEEP_CYCLES: usize = 1_000_000;
 /// Steps per cycle of a sweep: `≤ 1e6`.
 const SWEEP_STEPS: usize = 1_000_000;
-/// Modules [mm]: `≤ 1000`.
-const MODULE_MM: f64 = 1000.0;
+/// Modules [mm]: in `[0.01, 1000]` (a module of 1e-300 mm leaves the
+/// pitch radii, and with them the kinematics, undetermined).
+const MODULE_MM: (f64, f64) = (0.01, 1000.0);
 /// Half clearances of shafts [mrad]: `≤ 1e4`.
 const CLEARANCE_MRAD: f64 = 1e4;
 /// Half backlash, error amplitude [µm]: `≤ 1e6` (1 m).
@@ -1303,11 +1304,11 @@ impl MechanismFile {
             } => {
                 Checker::new()
                     .require(
-                        *module_mm > 0.0 && *module_mm <= MODULE_MM,
+                        *module_mm >= MODULE_MM.0 && *module_mm <= MODULE_MM.1,
                         &f("module_mm"),
                         *module_mm,
                         "mm",
-                        "in (0, 1000]",
+                        "in [0.01, 1000]",
                     )
                     .require(
                         *pressure_angle_deg > 0.0 && *pressure_angle_deg < 45.0,
@@ -1438,11 +1439,11 @@ impl MechanismFile {
             } => {
                 Checker::new()
                     .require(
-                        *module_mm > 0.0 && *module_mm <= MODULE_MM,
+                        *module_mm >= MODULE_MM.0 && *module_mm <= MODULE_MM.1,
                         &f("module_mm"),
                         *module_mm,
                         "mm",
-                        "in (0, 1000]",
+                        "in [0.01, 1000]",
                     )
                     .require(
                         *pressure_angle_deg > 0.0 && *pressure_angle_deg < 45.0,

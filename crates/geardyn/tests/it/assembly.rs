@@ -488,7 +488,7 @@ mod files {
         let f = MechanismFile::parse(&negative, "rp.toml").unwrap();
         let e = f.build().unwrap_err().to_string();
         assert!(
-            e.contains("element[0].backlash_um") && e.contains("µm") && e.contains(">= 0"),
+            e.contains("element[0].backlash_um = -1 µm") && e.contains("in [0, 1000000]"),
             "{e}"
         );
         let body = text.replace("rack = \"rack\"", "rack = \"rak\"");
