@@ -107,6 +107,13 @@ pub struct MeshFile {
     pub damping_ratio: f64,
     /// STE amplitude `A` [µm].
     pub ste_um: f64,
+    /// Operating pressure angle of this mesh [deg] (optional; default the
+    /// stage's `pressure_angle_deg`): the direction of its line of action.
+    /// Sun and ring meshes of profile-shifted gears work at different
+    /// operating pressure angles; base radii stay on the stage's (tool)
+    /// pressure angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_angle_deg: Option<f64>,
 }
 
 /// A stage in the file.
@@ -127,9 +134,17 @@ pub struct StageFile {
     pub planet_angles_deg: Option<Vec<f64>>,
     /// Module [mm].
     pub module_mm: f64,
-    /// Pressure angle [deg] (both meshes).
+    /// Pressure angle [deg] (both meshes unless a mesh gives its own).
     pub pressure_angle_deg: f64,
-    /// Held member.
+    /// The gears are profile-shifted, so that a ring with
+    /// `z_r ≠ z_s + 2 z_p` (by at most 2 teeth) still assembles coaxially
+    /// (default false: the coaxial condition `z_r = z_s + 2 z_p` of
+    /// unshifted gears is required). Radii stay at the nominal pitch circles
+    /// `m z / 2`, the carrier radius at their mean `(r_s + r_r)/2`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub profile_shifted: bool,
+    /// Held member (its `torsional_stiffness` must be > 0: the support that
+    /// holds it).
     pub held: MemberFile,
     /// Sun eccentricity `E_s` [µm].
     #[serde(default)]
@@ -350,6 +365,116 @@ impl PlanetaryFile {
                         1e15,
                     );
             }
+            // A planet turns freely on its carrier pin: a torsional support
+            // would tie it to ground, which no planetary has (issue 13 item 9:
+            // it was accepted and ignored).
+            for (name, v, unit) in [
+                ("torsional_stiffness", s.planet.torsional_stiffness, "N·m/rad"),
+                ("torsional_damping", s.planet.torsional_damping, "N·m·s/rad"),
+            ] {
+                c.require(
+                    v == 0.0,
+                    &format!("stage[{j}].planet.{name}"),
+                    v,
+                    unit,
+                    "0 (a planet turns freely on its carrier pin; its support is bearing_stiffness)",
+                );
+            }
+            // The held member needs the support that holds it: without one
+            // the train has a second rigid-body rotation.
+            let held = match s.held {
+                MemberFile::Sun => ("sun", &s.sun),
+                MemberFile::Ring => ("ring", &s.ring),
+                MemberFile::Carrier => ("carrier", &s.carrier),
+            };
+            c.require(
+                held.1.torsional_stiffness > 0.0,
+                &format!("stage[{j}].{}.torsional_stiffness", held.0),
+                held.1.torsional_stiffness,
+                "N·m/rad",
+                &format!(
+                    "> 0 for the held {} (0 leaves it free: a second rigid-body rotation; \
+                     a clamped member is a support much stiffer than the meshes, e.g. 1e9)",
+                    held.0
+                ),
+            );
+            // Geometry and assembly (Müller, "Epicyclic drive trains", 1982):
+            // coaxial sun, planets and ring, z_r = z_s + 2 z_p, unless the
+            // gears are profile-shifted; N equally spaced planets assemble
+            // only when (z_s + z_r)/N is an integer, and a planet at angle ψ
+            // only when (z_s + z_r) ψ/2π is; neighbouring planets must not
+            // touch: 2 r_c sin(π/N) > d_a,p = m (z_p + 2).
+            let (zs, zp, zr) = (
+                s.sun_teeth as i64,
+                s.planet_teeth as i64,
+                s.ring_teeth as i64,
+            );
+            let coaxial = zs + 2 * zp;
+            c.require(
+                zr == coaxial || (s.profile_shifted && (zr - coaxial).abs() <= 2),
+                &format!("stage[{j}].ring_teeth"),
+                zr as f64,
+                "",
+                &if s.profile_shifted {
+                    format!(
+                        "within 2 teeth of sun_teeth + 2 planet_teeth = {coaxial} \
+                         (profile-shifted gears)"
+                    )
+                } else {
+                    format!(
+                        "= sun_teeth + 2 planet_teeth = {coaxial} for a coaxial train \
+                         (or set stage[{j}].profile_shifted = true when the gears are profile-shifted)"
+                    )
+                },
+            );
+            let zsum = (zs + zr) as f64;
+            match &s.planet_angles_deg {
+                None => {
+                    let n = s.planets.unwrap_or(1).max(1) as i64;
+                    c.require(
+                        (zs + zr) % n == 0,
+                        &format!("stage[{j}].planets"),
+                        n as f64,
+                        "",
+                        &format!(
+                            "a divisor of sun_teeth + ring_teeth = {} for equally spaced \
+                             planets to assemble (or give planet_angles_deg)",
+                            zs + zr
+                        ),
+                    );
+                    if n >= 2 && s.module_mm > 0.0 && s.module_mm.is_finite() {
+                        let rc = s.module_mm * zsum / 4.0;
+                        let tip = s.module_mm * (zp as f64 + 2.0);
+                        let gap = 2.0 * rc * (std::f64::consts::PI / n as f64).sin();
+                        c.require(
+                            gap > tip,
+                            &format!("stage[{j}].planets"),
+                            n as f64,
+                            "",
+                            &format!(
+                                "few enough that neighbouring planets clear: centre spacing \
+                                 {gap:.1} mm must exceed the planet tip diameter {tip:.1} mm"
+                            ),
+                        );
+                    }
+                }
+                Some(angles) => {
+                    for (i, a) in angles.iter().enumerate() {
+                        let teeth = zsum * a / 360.0;
+                        c.require(
+                            a.is_finite() && (teeth - teeth.round()).abs() < 1e-3,
+                            &format!("stage[{j}].planet_angles_deg[{i}]"),
+                            *a,
+                            "deg",
+                            &format!(
+                                "a multiple of 360°/(sun_teeth + ring_teeth) = {:.6}° for the \
+                                 planet to assemble",
+                                360.0 / zsum
+                            ),
+                        );
+                    }
+                }
+            }
             c.within(
                 &format!("stage[{j}].planet.mass"),
                 s.planet.mass,
@@ -379,6 +504,15 @@ impl PlanetaryFile {
                 59.0,
             );
             for (name, m) in [("sun_mesh", &s.sun_mesh), ("ring_mesh", &s.ring_mesh)] {
+                if let Some(a) = m.pressure_angle_deg {
+                    c.within(
+                        &format!("stage[{j}].{name}.pressure_angle_deg"),
+                        a,
+                        "deg",
+                        1.0,
+                        59.0,
+                    );
+                }
                 c.within(
                     &format!("stage[{j}].{name}.stiffness_variation"),
                     m.stiffness_variation,
@@ -421,7 +555,7 @@ impl PlanetaryFile {
             let mesh = |f: &MeshFile| MeshParams {
                 stiffness_mean: f.stiffness_gn_per_m * 1e9,
                 stiffness_amplitude: f.stiffness_variation * f.stiffness_gn_per_m * 1e9,
-                pressure_angle: alpha,
+                pressure_angle: f.pressure_angle_deg.map_or(alpha, f64::to_radians),
                 half_backlash: f.backlash_um * 1e-6,
                 damping_ratio: f.damping_ratio,
                 ste_amplitude: f.ste_um * 1e-6,
@@ -668,3 +802,121 @@ const PLANETARY_FILE_FIELDS: [FileField; 10] = [
     FileField::si("output_torque", "output_torque_nm", "N·m"),
     FileField::prefix("stages[*].", "stage[*]."),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reducer_with(edit: impl FnOnce(&mut PlanetaryFile)) -> Result<PlanetaryParams> {
+        let mut f = PlanetaryFile::reducer();
+        edit(&mut f);
+        f.to_params()
+    }
+
+    fn message(r: Result<PlanetaryParams>) -> String {
+        r.expect_err("must be rejected").to_string()
+    }
+
+    #[test]
+    fn the_seed_reducer_passes_the_geometry_checks() {
+        // Seed 001 Table 3: 19/36/92 (profile-shifted, 19 + 72 = 91) and
+        // 20/19/58 (20 + 38 = 58), three planets, (z_s + z_r)/3 = 37 and 26.
+        reducer_with(|_| {}).unwrap();
+    }
+
+    #[test]
+    fn a_ring_that_is_not_coaxial_is_rejected_unless_profile_shifted() {
+        // z_r = z_s + 2 z_p for unshifted gears: 19 + 2·36 = 91 ≠ 92.
+        let m = message(reducer_with(|f| f.stage[0].profile_shifted = false));
+        assert!(m.contains("stage[0].ring_teeth = 92"), "{m}");
+        assert!(m.contains("= 91"), "{m}");
+        assert!(m.contains("profile_shifted"), "{m}");
+        // Profile shifts make up at most 2 teeth: 95 is 4 off.
+        let m = message(reducer_with(|f| f.stage[0].ring_teeth = 95));
+        assert!(m.contains("stage[0].ring_teeth = 95"), "{m}");
+    }
+
+    #[test]
+    fn planets_that_cannot_be_assembled_are_rejected() {
+        // The issue's case: 24/36/97 with 4 planets: 24 + 72 = 96 ≠ 97 and
+        // (24 + 97)/4 = 30.25, not an integer.
+        let m = message(reducer_with(|f| {
+            let s = &mut f.stage[0];
+            (s.sun_teeth, s.planet_teeth, s.ring_teeth, s.planets) = (24, 36, 97, Some(4));
+            s.profile_shifted = false;
+        }));
+        assert!(m.contains("stage[0].ring_teeth = 97"), "{m}");
+        // 24/36/96: coaxial, (24 + 96)/4 = 30 assembles; /7 does not.
+        reducer_with(|f| {
+            let s = &mut f.stage[0];
+            (s.sun_teeth, s.planet_teeth, s.ring_teeth, s.planets) = (24, 36, 96, Some(4));
+            s.profile_shifted = false;
+        })
+        .unwrap();
+        let m = message(reducer_with(|f| {
+            let s = &mut f.stage[0];
+            (s.sun_teeth, s.planet_teeth, s.ring_teeth, s.planets) = (24, 36, 96, Some(7));
+        }));
+        assert!(m.contains("stage[0].planets = 7"), "{m}");
+        assert!(m.contains("a divisor of sun_teeth + ring_teeth = 120"), "{m}");
+        // Explicit angles: multiples of 360°/(z_s + z_r) = 360°/111 for stage 1.
+        let step = 360.0 / 111.0;
+        reducer_with(|f| f.stage[0].planet_angles_deg = Some(vec![0.0, 37.0 * step, 75.0 * step]))
+            .unwrap();
+        let m = message(reducer_with(|f| {
+            f.stage[0].planet_angles_deg = Some(vec![0.0, 120.0, 200.0]);
+        }));
+        assert!(m.contains("stage[0].planet_angles_deg[2] = 200 deg"), "{m}");
+    }
+
+    #[test]
+    fn neighbouring_planets_must_clear() {
+        // Stage 2: 20/19/58, m = 8 mm, r_c = m (z_s + z_r)/4 = 156 mm, planet
+        // tip diameter m (z_p + 2) = 168 mm; 6 planets (78/6 = 13) are spaced
+        // 2 r_c sin(π/6) = 156 mm < 168 mm apart: they would overlap.
+        let m = message(reducer_with(|f| f.stage[1].planets = Some(6)));
+        assert!(m.contains("stage[1].planets = 6"), "{m}");
+        assert!(m.contains("156.0 mm") && m.contains("168.0 mm"), "{m}");
+    }
+
+    #[test]
+    fn planet_torsional_support_and_a_free_held_member_are_rejected() {
+        let m = message(reducer_with(|f| f.stage[0].planet.torsional_stiffness = 1e6));
+        assert!(m.contains("stage[0].planet.torsional_stiffness"), "{m}");
+        let m = message(reducer_with(|f| f.stage[1].ring.torsional_stiffness = 0.0));
+        assert!(m.contains("stage[1].ring.torsional_stiffness = 0"), "{m}");
+        assert!(m.contains("held ring"), "{m}");
+    }
+
+    #[test]
+    fn each_mesh_can_have_its_own_pressure_angle() {
+        let p = reducer_with(|f| f.stage[0].ring_mesh.pressure_angle_deg = Some(22.5)).unwrap();
+        assert_eq!(p.stages[0].ring_mesh.pressure_angle, 22.5f64.to_radians());
+        assert_eq!(p.stages[0].sun_mesh.pressure_angle, 20f64.to_radians());
+        let m = message(reducer_with(|f| f.stage[0].sun_mesh.pressure_angle_deg = Some(70.0)));
+        assert!(m.contains("stage[0].sun_mesh.pressure_angle_deg = 70 deg"), "{m}");
+    }
+
+    #[test]
+    fn fault_frequencies_follow_the_willis_kinematics() {
+        let p = reducer_with(|_| {}).unwrap();
+        let f = crate::model::planetary::fault_frequencies_hz(&p, 1470.0);
+        let close = |a: f64, b: f64| assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+        // Stage 1, ring held, sun in at 1470 rpm: Willis f_c = f_s z_s/(z_s + z_r).
+        let fs = 1470.0 / 60.0;
+        let fc = fs * 19.0 / 111.0;
+        close(f[0].carrier_hz, fc);
+        close(f[0].mesh_hz, 92.0 * fc);
+        // A sun tooth meets the 3 planets once per revolution relative to the
+        // carrier; a ring tooth (ring fixed) once per carrier revolution.
+        close(f[0].sun_fault_hz, 3.0 * (fs - fc));
+        close(f[0].ring_fault_hz, 3.0 * fc);
+        // Planet spin relative to the carrier: (z_s/z_p)(f_s − f_c).
+        close(f[0].planet_fault_hz, 19.0 / 36.0 * (fs - fc));
+        close(f[0].planet_fault_both_flanks_hz, 2.0 * 19.0 / 36.0 * (fs - fc));
+        // Stage 2's sun turns with carrier 1.
+        let fc2 = fc * 20.0 / 78.0;
+        close(f[1].sun_fault_hz, 3.0 * (fc - fc2));
+        close(f[1].ring_fault_hz, 3.0 * fc2);
+    }
+}

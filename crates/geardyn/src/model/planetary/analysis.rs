@@ -2,7 +2,9 @@
 //! classification and strain-energy split, the transient with steady-state
 //! statistics, sensors, spectra and sidebands (seed 001 §5), and the Campbell
 //! diagram with a run-up.
-use super::kinematics::{mesh_frequencies_hz, overall_ratio, train_kinematics};
+use super::kinematics::{
+    fault_frequencies_hz, mesh_frequencies_hz, overall_ratio, train_kinematics, FaultFrequencies,
+};
 use super::modes::{modal_analysis, ModalAnalysis, ModeKind};
 use super::params::SpeedProfile;
 use super::train::{MeshKind, PlanetaryTrain};
@@ -261,6 +263,8 @@ pub struct TransientResult {
     pub output_speed_rpm: f64,
     /// Mesh frequency of every stage [Hz].
     pub mesh_hz: Vec<f64>,
+    /// Sun, planet and ring fault frequencies of every stage.
+    pub fault_hz: Vec<FaultFrequencies>,
     /// Integrator.
     pub method: &'static str,
     /// Work counters.
@@ -447,6 +451,7 @@ pub fn transient(
     Ok(TransientResult {
         speed_rpm: settings.speed_rpm,
         output_speed_rpm: settings.speed_rpm / overall_ratio(&train.params),
+        fault_hz: fault_frequencies_hz(&train.params, settings.speed_rpm),
         mesh_hz,
         method: settings.method.name(),
         stats: outcome.stats,

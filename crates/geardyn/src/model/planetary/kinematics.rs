@@ -100,6 +100,54 @@ pub fn mesh_frequencies_hz(params: &PlanetaryParams, speed_rpm: f64) -> Vec<f64>
         .collect()
 }
 
+/// Characteristic frequencies of local tooth faults in one stage [Hz]
+/// (Feng & Zuo, "Vibration signal models for fault diagnosis of planetary
+/// gearboxes", J. Sound Vib. 331 (2012) 4919–4939, Eqs. 3, 18, 26): a damaged
+/// tooth meets a mating tooth once per revolution *relative to the carrier*,
+/// and `f_m = z_s |f_s − f_c| = z_r |f_r − f_c| = z_p |f_p − f_c|`:
+/// ```text
+/// sun      f_sf = N f_m / z_s      (each of the N planets passes the tooth)
+/// planet   f_pf =   f_m / z_p      (one flank: against the sun or the ring)
+///          2 f_pf                  (a fault that meets both the sun and the ring)
+/// ring     f_rf = N f_m / z_r
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FaultFrequencies {
+    /// Mesh frequency `f_m` [Hz].
+    pub mesh_hz: f64,
+    /// Carrier rotation frequency `|f_c|` [Hz].
+    pub carrier_hz: f64,
+    /// Sun fault `N f_m / z_s` [Hz].
+    pub sun_fault_hz: f64,
+    /// Planet fault on one flank `f_m / z_p` [Hz].
+    pub planet_fault_hz: f64,
+    /// Planet fault meeting sun and ring `2 f_m / z_p` [Hz].
+    pub planet_fault_both_flanks_hz: f64,
+    /// Ring fault `N f_m / z_r` [Hz].
+    pub ring_fault_hz: f64,
+}
+
+/// The [`FaultFrequencies`] of every stage at input speed `speed_rpm` [rpm].
+pub fn fault_frequencies_hz(params: &PlanetaryParams, speed_rpm: f64) -> Vec<FaultFrequencies> {
+    let f_in = speed_rpm / 60.0;
+    train_kinematics(params)
+        .iter()
+        .zip(&params.stages)
+        .map(|(k, st)| {
+            let fm = k.mesh * f_in;
+            let n = st.planet_angles.len() as f64;
+            FaultFrequencies {
+                mesh_hz: fm,
+                carrier_hz: (k.carrier * f_in).abs(),
+                sun_fault_hz: n * fm / st.sun_teeth as f64,
+                planet_fault_hz: fm / st.planet_teeth as f64,
+                planet_fault_both_flanks_hz: 2.0 * fm / st.planet_teeth as f64,
+                ring_fault_hz: n * fm / st.ring_teeth as f64,
+            }
+        })
+        .collect()
+}
+
 /// Seed 001 Eq. 2 as printed: `ω = ω_s z_s z_r / (z_s + z_r)` (any unit of `ω_s`).
 pub fn seed_mesh_frequency(sun_speed: f64, sun_teeth: u32, ring_teeth: u32) -> f64 {
     let (zs, zr) = (sun_teeth as f64, ring_teeth as f64);

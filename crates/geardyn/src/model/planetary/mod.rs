@@ -26,8 +26,8 @@ mod train;
 mod transient;
 
 pub use kinematics::{
-    mesh_frequencies_hz, overall_ratio, seed_mesh_frequency, stage_kinematics, train_kinematics,
-    StageKinematics,
+    fault_frequencies_hz, mesh_frequencies_hz, overall_ratio, seed_mesh_frequency,
+    stage_kinematics, train_kinematics, FaultFrequencies, StageKinematics,
 };
 pub use modes::{
     modal_analysis, shape_kind, shape_measures, ClassifiedMode, ModalAnalysis, ModeKind,
