@@ -188,7 +188,18 @@ fn print_modes(r: &HousingModes) {
         r.nodes, r.dofs, r.mass_kg, r.rigid_body_modes
     );
     for (j, (f, k)) in r.frequencies_hz.iter().zip(&r.kinds).enumerate() {
-        println!("{:>3}  {:>10.2} Hz  {}", j + 1, f, k.kind);
+        let s = &r.sections[j];
+        println!(
+            "{:>3}  {:>10.2} Hz  {:<18} {:<26} section {:.2} (compression {:.2}, torsion {:.2}, bending {:.2})",
+            j + 1,
+            f,
+            k.kind,
+            s.kind,
+            s.section,
+            s.compression,
+            s.torsion,
+            s.bending
+        );
     }
 }
 

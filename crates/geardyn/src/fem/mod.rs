@@ -34,6 +34,7 @@ pub mod lanczos;
 pub mod measured;
 pub mod model;
 pub mod quadrature;
+pub mod sections;
 pub mod shape;
 pub mod solid;
 pub mod sparse;
@@ -74,6 +75,12 @@ pub fn load(file: &HousingFile) -> Result<Housing> {
                 .iter()
                 .enumerate()
                 .map(|(k, s)| (format!("support[{k}].group"), &s.group)),
+        )
+        .chain(
+            file.mass
+                .iter()
+                .enumerate()
+                .map(|(k, m)| (format!("mass[{k}].group"), &m.group)),
         )
         .chain(
             file.interface
@@ -170,6 +177,8 @@ pub struct HousingModes {
     pub rigid_body_modes: usize,
     /// Kind of each mode.
     pub kinds: Vec<ModeKind>,
+    /// Global type of each mode by rigid cross-sections ([`sections`], [`SECTION_SLABS`] slabs).
+    pub sections: Vec<sections::SectionShares>,
     /// Mode shapes at the sensors.
     pub sensors: Vec<SensorShape>,
     /// Each sensor's UFF node number, when the housing file gives one.
@@ -223,6 +232,11 @@ impl HousingModes {
         ))
     }
 }
+
+/// Slabs along the axis for the section decomposition of [`modes`] ([`sections`]):
+/// 12 slabs of 35 mm on the 420 mm representative housing, so each end wall (25 mm) and
+/// the diaphragm fall mostly in one slab.
+pub const SECTION_SLABS: usize = 12;
 
 /// The lowest `file.modes` modes of the housing (free–free, clamped or on springs).
 pub fn modes(file: &HousingFile) -> Result<HousingModes> {
@@ -290,6 +304,17 @@ pub fn modes_of(h: &Housing, file: &HousingFile) -> Result<HousingModes> {
             )
         })
         .collect();
+    let basis = sections::SectionBasis::new(model, SECTION_SLABS)?;
+    let sections = (0..found.eigenvalues.len())
+        .map(|j| {
+            basis.shares(
+                model,
+                &found.shapes[j * n..(j + 1) * n],
+                frequencies_hz[j] == 0.0,
+            )
+        })
+        .collect();
+    drop(basis);
     let mut sensors = Vec::new();
     for s in &file.sensor {
         let node = *h
@@ -342,6 +367,7 @@ pub fn modes_of(h: &Housing, file: &HousingFile) -> Result<HousingModes> {
         residuals,
         rigid_body_modes,
         kinds,
+        sections,
         sensors,
         sensor_uff_nodes: file
             .sensor

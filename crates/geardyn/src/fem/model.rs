@@ -7,6 +7,9 @@
 //! spring support of total stiffness k_c [N/m] in global direction c on a surface of area A:
 //!   K_s,ab,cc = (k_c / A) ∫_S N_a N_b dA        (consistent: a rigid translation t_c
 //!                                                 stores ½ k_c t_c², the load is spread by area)
+//! surface mass m [kg] on a surface of area A (a part carried by the surface, e.g. gears and
+//! shafts on a bearing seat, smeared by area):
+//!   M_s,ab,cc = (m / A) ∫_S N_a N_b dA   for c = x, y, z  (a rigid translation carries m)
 //! surface node weights (distributing couplings): w_a = A · m_aa / Σ_b m_bb  with
 //!   m_ab = ∫_S N_a N_b dA  (HRZ diagonal scaling: positive for every face type, Σ w_a = A)
 //! ```
@@ -47,6 +50,8 @@ pub struct ModelSpec {
     pub materials: Vec<(String, Material)>,
     /// Supports; none means free–free.
     pub supports: Vec<Support>,
+    /// Masses smeared over physical surfaces: `(group, mass [kg])`, each `≥ 0`.
+    pub masses: Vec<(String, f64)>,
 }
 
 /// A solid cell of the model, for output (VTK) and recovery.
@@ -211,7 +216,17 @@ impl FeModel {
                 Ok((k, faces, area))
             })
             .collect::<Result<_>>()?;
-        for (_, faces, _) in &spring_faces {
+        let mass_faces: Vec<SpringFaces> = spec
+            .masses
+            .iter()
+            .enumerate()
+            .map(|(k, (group, _))| {
+                let faces = surface_faces(mesh, group)?;
+                let area = faces_area(&faces, &positions)?;
+                Ok((k, faces, area))
+            })
+            .collect::<Result<_>>()?;
+        for (_, faces, _) in spring_faces.iter().chain(&mass_faces) {
             for (_, nodes) in faces {
                 link(nodes);
             }
@@ -280,6 +295,28 @@ impl FeModel {
                                 ))
                             })?;
                             stiffness[p] += ks[c] / area * m[b * n + a];
+                        }
+                    }
+                }
+            }
+        }
+        for (k, faces, area) in &mass_faces {
+            let (group, m_kg) = &spec.masses[*k];
+            total_mass += m_kg;
+            for (t, nodes) in faces {
+                let m = face_mass(*t, nodes, &positions)?;
+                let n = nodes.len();
+                for (b, &vb) in nodes.iter().enumerate() {
+                    let Some(db) = dof_of[vb] else { continue };
+                    for (a, &va) in nodes.iter().enumerate() {
+                        let Some(da) = dof_of[va] else { continue };
+                        for c in 0..3 {
+                            let p = pattern.find(da + c, db + c).ok_or_else(|| {
+                                Error::fem(format!(
+                                    "mass on \"{group}\": a face node is not in the solid mesh"
+                                ))
+                            })?;
+                            mass[p] += m_kg / area * m[b * n + a];
                         }
                     }
                 }
@@ -389,7 +426,7 @@ fn surface_faces(mesh: &Mesh, group: &str) -> Result<Vec<(i32, Vec<usize>)>> {
         .ok_or_else(|| Error::fem(format!("no physical group named \"{group}\" in the mesh")))?;
     if dim != 2 {
         return Err(Error::fem(format!(
-            "group \"{group}\" has dimension {dim}; a spring support needs a physical surface (2)"
+            "group \"{group}\" has dimension {dim}; a spring support or a surface mass needs a physical surface (2)"
         )));
     }
     let mut out = Vec::new();

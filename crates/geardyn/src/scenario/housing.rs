@@ -121,6 +121,18 @@ pub struct SensorFile {
     pub uff_node: Option<i64>,
 }
 
+/// `[[mass]]`: a part carried by a surface (gears, shafts and carriers on a bearing seat),
+/// its mass smeared over the surface by area (`(m/A) ∫ N_a N_b dA` per direction,
+/// `docs/models/housing.md`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassFile {
+    /// Physical surface carrying the mass.
+    pub group: String,
+    /// Mass [kg].
+    pub mass_kg: f64,
+}
+
 /// `[reduction]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -157,6 +169,9 @@ pub struct HousingFile {
     /// Supports (none: free–free).
     #[serde(default)]
     pub support: Vec<SupportFile>,
+    /// Masses carried by surfaces (none: the housing alone).
+    #[serde(default)]
+    pub mass: Vec<MassFile>,
     /// Interfaces.
     #[serde(default)]
     pub interface: Vec<InterfaceFile>,
@@ -310,6 +325,9 @@ impl HousingFile {
                 (SupportKindFile::Fixed, None) => {}
             }
         }
+        for (k, m) in self.mass.iter().enumerate() {
+            c.non_negative(&format!("mass[{k}].mass_kg"), m.mass_kg, "kg");
+        }
         for (k, i) in self.interface.iter().enumerate() {
             if let Some(p) = i.master_mm {
                 for (d, v) in p.iter().enumerate() {
@@ -373,6 +391,11 @@ impl HousingFile {
                         },
                     },
                 })
+                .collect(),
+            masses: self
+                .mass
+                .iter()
+                .map(|m| (m.group.clone(), m.mass_kg))
                 .collect(),
         }
     }

@@ -38,6 +38,7 @@ fn assemble(m: &Mesh, group: &str, supports: Vec<Support>) -> FeModel {
             length_unit: 1.0,
             materials: vec![(group.to_string(), steel())],
             supports,
+            masses: vec![],
         },
     )
     .unwrap()
@@ -1014,4 +1015,141 @@ fn a_shift_above_the_lowest_mode_or_too_many_modes_is_an_error_not_a_panic() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("modes") && e.contains("DOF count"), "{e}");
+}
+
+#[test]
+fn section_decomposition_recovers_the_global_field_it_is_given() {
+    // Reference fields (closed forms on the coarse housing, axis x, centre x0 = L/2 = 0.21 m):
+    // compression u = (ξ, 0, 0); torsion u = ξ (0, −z, y); Euler–Bernoulli bending
+    // v = ξ², u_x = −y v' = −2 ξ y; ovalling (shell n = 2) u = (0, y, −z), which no rigid
+    // section motion represents. ξ = x − x0. Within a slab of length h = L/12 the linear
+    // part of each field along x is not a rigid-section motion: about 1/12² ≈ 0.7 % of the
+    // energy is missed, hence the 0.98 thresholds.
+    let (_, h) = housing_example();
+    let model = &h.model;
+    let basis = fem::sections::SectionBasis::new(model, fem::SECTION_SLABS).unwrap();
+    let x0 = 0.21;
+    let field = |f: &dyn Fn([f64; 3]) -> [f64; 3]| {
+        let mut u = vec![0.0; model.n_dof];
+        for (v, d) in model.dof_of.iter().enumerate() {
+            if let Some(d) = *d {
+                let p = model.positions[v];
+                let w = f([p[0] - x0, p[1], p[2]]);
+                u[d..d + 3].copy_from_slice(&w);
+            }
+        }
+        u
+    };
+    let compression = basis.shares(model, &field(&|p| [p[0], 0.0, 0.0]), false);
+    assert!(compression.section > 0.98, "{compression:?}");
+    assert!(compression.compression > 0.98, "{compression:?}");
+    assert_eq!(compression.kind, "global axial compression");
+    let torsion = basis.shares(model, &field(&|p| [0.0, -p[0] * p[2], p[0] * p[1]]), false);
+    assert!(
+        torsion.section > 0.98 && torsion.torsion > 0.98,
+        "{torsion:?}"
+    );
+    assert_eq!(torsion.kind, "global torsion");
+    let bending = basis.shares(
+        model,
+        &field(&|p| [-2.0 * p[0] * p[1], p[0] * p[0], 0.0]),
+        false,
+    );
+    assert!(
+        bending.section > 0.98 && bending.bending > 0.95,
+        "{bending:?}"
+    );
+    assert!(
+        bending.compression < 0.02 && bending.torsion < 0.02,
+        "{bending:?}"
+    );
+    assert_eq!(bending.kind, "global bending");
+    let ovalling = basis.shares(model, &field(&|p| [0.0, p[1], -p[2]]), false);
+    assert!(ovalling.section < 0.1, "{ovalling:?}");
+    assert_eq!(ovalling.kind, "sectional");
+    // The slab profiles: compression's ux_s is the slab's mass centre x̄_s − x0 (the mass-
+    // weighted mean of ξ over the slab) to 5 % of the half-length (the coarse elements,
+    // 50 mm, are longer than the 38 mm slabs, so the consistent mass couples neighbouring
+    // slabs), torsion's rx_s too; both increase monotonically along the axis.
+    for (s, &xs) in compression.slab_centroid_x_m.iter().enumerate() {
+        assert!(
+            (compression.ux[s] - (xs - x0)).abs() < 0.05 * 0.21,
+            "{s}: {:?} {:?}",
+            compression.ux,
+            compression.slab_centroid_x_m
+        );
+        assert!(
+            (torsion.rx[s] - (xs - x0)).abs() < 0.05 * 0.21,
+            "{s}: {:?}",
+            torsion.rx
+        );
+        if s > 0 {
+            assert!(compression.ux[s] > compression.ux[s - 1] && torsion.rx[s] > torsion.rx[s - 1]);
+        }
+    }
+}
+
+#[test]
+fn section_decomposition_calls_the_cantilevers_first_mode_bending() {
+    // A slender cantilever (L/h = 50): the first modes are Euler–Bernoulli bending
+    // (rigid sections translating and tilting), so the section share is near 1.
+    let m = mesh("beam_tet10_1.msh");
+    let model = assemble(&m, "beam", clamp("clamp"));
+    let (_, shapes) = sparse_modes(&model, 2, -1.0);
+    let basis = fem::sections::SectionBasis::new(&model, fem::SECTION_SLABS).unwrap();
+    for j in 0..2 {
+        let s = basis.shares(
+            &model,
+            &shapes[j * model.n_dof..(j + 1) * model.n_dof],
+            false,
+        );
+        assert!(s.section > 0.95 && s.bending > 0.9, "mode {}: {s:?}", j + 1);
+        assert_eq!(s.kind, "global bending");
+    }
+}
+
+#[test]
+fn a_surface_mass_is_carried_by_every_rigid_translation() {
+    // M_s = (m/A) ∫ N_a N_b dA per direction: a rigid translation e_c carries
+    // e_cᵀ M e_c = ρ V + m (ρ V = 7850 kg for the unit cube), and nothing couples directions.
+    let m = mesh("cube_tet10.msh");
+    let model = FeModel::assemble(
+        &m,
+        &ModelSpec {
+            length_unit: 1.0,
+            materials: vec![("cube".to_string(), steel())],
+            supports: vec![],
+            masses: vec![("bottom".to_string(), 1234.5)],
+        },
+    )
+    .unwrap();
+    assert!((model.total_mass - (7850.0 + 1234.5)).abs() < 1e-9);
+    let r = model.rigid_body_modes([0.5, 0.5, 0.0]);
+    let n = model.n_dof;
+    let mut y = vec![0.0; n];
+    for c in 0..3 {
+        model.mass_times(&r[c * n..(c + 1) * n], &mut y);
+        for d in 0..3 {
+            let e: f64 = r[d * n..(d + 1) * n]
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| a * b)
+                .sum();
+            let want = if c == d { 7850.0 + 1234.5 } else { 0.0 };
+            assert!((e - want).abs() < 1e-9 * 9084.5, "{c} {d}: {e}");
+        }
+    }
+    // A rotation about the bottom face's own centre normal (z through (0.5, 0.5, 0)):
+    // the smeared mass adds m (a² + b²)/12 = 1234.5/6 for the unit square face.
+    let plain = assemble(&m, "cube", vec![]);
+    let mut y0 = vec![0.0; n];
+    let rz = &r[5 * n..6 * n];
+    model.mass_times(rz, &mut y);
+    plain.mass_times(rz, &mut y0);
+    let added: f64 = rz
+        .iter()
+        .zip(y.iter().zip(&y0))
+        .map(|(a, (b, c))| a * (b - c))
+        .sum();
+    assert!((added - 1234.5 / 6.0).abs() < 1e-9 * 1234.5, "{added}");
 }
