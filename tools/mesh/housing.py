@@ -177,7 +177,11 @@ HOUSING = dict(
 )
 
 
-def housing(path, size, order, binary=False):
+def housing(path, size, order, binary=False, cover=0.0):
+    """The representative housing; `cover` > 0 adds bolted end covers of that thickness
+    [m], bonded to the outside of both end walls (annuli from the boss radius to the
+    flange radius, seed 001: "bolt connection ... between bearing seat and bearing end
+    cover", contacts "bonded")."""
     p = HOUSING
     start()
     gmsh.model.add("housing")
@@ -198,6 +202,12 @@ def housing(path, size, order, binary=False):
     # Flanges.
     parts.append((3, occ.addCylinder(0, 0, 0, p["flange_t"], 0, 0, p["flange_r"])))
     parts.append((3, occ.addCylinder(L - p["flange_t"], 0, 0, p["flange_t"], 0, 0, p["flange_r"])))
+    if cover > 0:
+        for x0, r_boss in ((-cover, p["boss_r_in"]), (L, p["boss_r_out"])):
+            disk = occ.addCylinder(x0, 0, 0, cover, 0, 0, p["flange_r"])
+            hole = occ.addCylinder(x0 - 0.001, 0, 0, cover + 0.002, 0, 0, r_boss)
+            ring, _ = occ.cut([(3, disk)], [(3, hole)])
+            parts.extend(ring)
     # Ribs (boxes rotated about the axis), off the feet directions.
     for k in range(p["ribs"]):
         a = 2 * math.pi * (k + 0.5) / p["ribs"]
@@ -327,6 +337,8 @@ def main():
     h.add_argument("--size", type=float, default=0.03, help="largest element size [m]")
     h.add_argument("--order", type=int, default=2, choices=(1, 2))
     h.add_argument("--binary", action="store_true")
+    h.add_argument("--cover", type=float, default=0.0,
+                   help="bolted end covers of this thickness [m] on both end walls (0: none)")
     h.add_argument("-o", required=True)
     m = sub.add_parser("mesh")
     m.add_argument("source")
@@ -340,7 +352,7 @@ def main():
     elif a.cmd == "reference-elements":
         reference_elements()
     elif a.cmd == "housing":
-        housing(a.o, a.size, a.order, a.binary)
+        housing(a.o, a.size, a.order, a.binary, a.cover)
     else:
         mesh_file(a.source, a.o, a.size, a.order, a.binary)
 

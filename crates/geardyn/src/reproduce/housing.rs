@@ -157,6 +157,22 @@ pub fn housing(monitor: &dyn Monitor) -> Result<HousingRows> {
             .filter(|(_, (_, k))| k.kind == kind)
             .map(|(j, (f, _))| format!("{f:.0} Hz (elastic mode {})", j + 1))
             .collect();
+        let global = format!("global {kind}");
+        let by_sections: Vec<String> = modes
+            .frequencies_hz
+            .iter()
+            .zip(&modes.sections)
+            .skip(modes.rigid_body_modes)
+            .enumerate()
+            .filter(|(_, (_, s))| s.kind == global)
+            .map(|(j, (f, s))| {
+                format!(
+                    "{f:.0} Hz (elastic mode {}, section share {:.2})",
+                    j + 1,
+                    s.section
+                )
+            })
+            .collect();
         cmp.push(Comparison::text(
             format!(
                 "mode type \"axial {kind}\" (Table 1, §4.4.2)",
@@ -171,15 +187,24 @@ pub fn housing(monitor: &dyn Monitor) -> Result<HousingRows> {
                     .join(", "),
                 seed_hz.join(", ")
             ),
-            if ours.is_empty() {
-                format!(
-                    "not found among the lowest {} elastic modes (≤ {top:.0} Hz)",
-                    elastic.len()
-                )
-            } else {
-                ours.join(", ")
-            },
-            "mode kinds by the shape's circumferential harmonics (fem::classify)",
+            format!(
+                "harmonics: {}; rigid sections: {}",
+                if ours.is_empty() {
+                    format!(
+                        "not among the lowest {} elastic modes (≤ {top:.0} Hz)",
+                        elastic.len()
+                    )
+                } else {
+                    ours.join(", ")
+                },
+                if by_sections.is_empty() {
+                    "none".to_string()
+                } else {
+                    by_sections.join(", ")
+                }
+            ),
+            "kinds by the shape's circumferential harmonics (fem::classify) and by rigid cross-sections \
+             (fem::sections: 12 slabs, global when ≥ 50 % of the kinetic energy is rigid-section motion)",
         ));
     }
     // The reducer in its housing on the bench.
