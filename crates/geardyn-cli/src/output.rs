@@ -43,6 +43,19 @@ pub fn write_table(path: &Path, table: &Table) -> Result<()> {
     write_atomic(path, &bytes)
 }
 
+/// Writes typed rows as CSV (a header of the field names, one row per item;
+/// `None` is an empty cell), atomically.
+pub fn write_records<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("CSV buffer: {e}"))?;
+    write_atomic(path, &bytes)
+}
+
 /// Writes every table of `result` as `dir/<name>.csv`.
 pub fn write_tables(dir: &Path, result: &dyn Tables) -> Result<()> {
     for (name, table) in result.tables() {

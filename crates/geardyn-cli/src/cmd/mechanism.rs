@@ -75,6 +75,12 @@ pub fn run(cmd: Command) -> Result<()> {
             let (file, label) = load(&common)?;
             let dir = out_dir(&common)?;
             let r = mechanism::time(&file, &Bar::new()).map_err(lib_error(&label))?;
+            crate::common::warn_aliasing(
+                "mechanism output",
+                &r.mesh_hz,
+                r.sample_rate_hz,
+                "run.sample_rate_hz",
+            );
             if let Some(d) = &dir {
                 write_time(d, &r)?;
                 info(format!("wrote {}", d.display()));

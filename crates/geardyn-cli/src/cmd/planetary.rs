@@ -3,13 +3,18 @@
 use crate::common::{
     info, input_error, lib_error, load_params, out_dir, prepare_out_dir, Bar, CommonArgs,
 };
-use crate::output::{emit_json, write_json, write_result, write_tables};
-use crate::plot::{line_plot, plot, plot_marked, to_db, Marker, MarkerKind, PlotSpec, Series};
+use crate::output::{emit_json, write_json, write_records, write_result, write_tables};
+use crate::plot::{
+    heatmap, kind_colour, line_plot, plot, plot_marked, shape_drawing, to_db, DrawnBody,
+    HeatmapSpec, Marker, MarkerKind, PlotSpec, Series, ShapePanel,
+};
 use crate::report::Figure;
 use anyhow::Result;
 use geardyn::analysis::planetary as an;
 use geardyn::modal::{parse_mode_csv, ModeComparison, ModeTable, RelativeTo};
-use geardyn::model::planetary::analysis::{CampbellResult, ModesResult, TransientResult};
+use geardyn::model::planetary::analysis::{
+    CampbellResult, ModesResult, RunupWaterfall, TransientResult,
+};
 use geardyn::scenario::planetary::PlanetaryFile;
 use std::path::{Path, PathBuf};
 
@@ -162,7 +167,80 @@ pub fn write_modes(dir: &Path, r: &ModesResult) -> Result<Vec<Figure>> {
         )?;
         figs.push(Figure::new(&file, "modes"));
     }
-    Ok(figs.into_iter().take(1).collect())
+    let mut figs: Vec<Figure> = figs.into_iter().take(1).collect();
+    if !elastic.is_empty() {
+        let first: Vec<usize> = elastic.iter().copied().take(6).collect();
+        draw_mode_shapes(&dir.join("mode_drawing.png"), r, &first)?;
+        figs.push(Figure::new(
+            "mode_drawing.png",
+            "mode shapes on the mechanism",
+        ));
+    }
+    Ok(figs)
+}
+
+/// Colour of a body in the mode drawing: ring black, carrier grey, sun blue,
+/// planets green.
+fn body_colour(name: &str) -> (u8, u8, u8) {
+    match name {
+        "ring" => (20, 20, 20),
+        "carrier" => (130, 130, 130),
+        "sun" => (31, 119, 180),
+        _ => (44, 160, 44),
+    }
+}
+
+/// `mode_drawing.png`: modes `modes` (0-based) drawn on the mechanism, the
+/// stages side by side, each mode's largest displacement (translation or
+/// rotation arc `u = r θ`) drawn as a quarter of the largest ring radius.
+fn draw_mode_shapes(path: &Path, r: &ModesResult, modes: &[usize]) -> Result<()> {
+    let ring = r
+        .bodies
+        .iter()
+        .map(|b| b.radius)
+        .fold(0.0f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let gap = 2.3 * ring;
+    let panels: Vec<ShapePanel> = modes
+        .iter()
+        .map(|&j| {
+            let shapes = r.body_shapes(j);
+            let peak = shapes
+                .iter()
+                .map(|b| b.translation.0.hypot(b.translation.1).max(b.rotation.abs()))
+                .fold(0.0f64, f64::max)
+                .max(f64::MIN_POSITIVE);
+            let k = 0.25 * ring / peak;
+            let m = &r.modes[j];
+            ShapePanel {
+                title: format!("mode {} · {:.1} Hz · {}", j + 1, m.hz, m.kind),
+                bodies: shapes
+                    .iter()
+                    .map(|b| {
+                        let off = (b.body.stage - 1) as f64 * gap;
+                        DrawnBody {
+                            centre: (b.body.centre.0 + off, b.body.centre.1),
+                            radius: b.body.radius,
+                            translation: (k * b.translation.0, k * b.translation.1),
+                            rotation: k * b.rotation / b.body.radius,
+                            colour: body_colour(&b.body.name),
+                            label: if b.body.name == "ring" {
+                                format!("stage {}", b.body.stage)
+                            } else {
+                                String::new()
+                            },
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    shape_drawing(
+        path,
+        "Mode shapes on the mechanism (ring black, carrier grey, sun blue, planets green)",
+        "grey: at rest; coloured: displaced, the largest displacement drawn as 1/4 of the ring radius; the marked radius shows the rotation u = r·θ",
+        &panels,
+    )
 }
 
 /// `time.csv`, `sensors.csv`, `spectra.csv`, `summary.json` and the plots of seed Figs. 8–9.
@@ -298,42 +376,70 @@ pub fn write_time(dir: &Path, r: &TransientResult) -> Result<Vec<Figure>> {
     ])
 }
 
-/// `runup.csv`, `crossings.csv`, `summary.json`, `campbell.png`, `runup.png`.
+/// Natural-frequency lines of the Campbell diagram, coloured by mode kind, the
+/// first of each kind named (one legend entry per kind), over `[0, max_rpm]`.
+fn natural_series(r: &CampbellResult, max_rpm: f64) -> Vec<Series> {
+    let mut seen: Vec<&str> = Vec::new();
+    r.natural
+        .iter()
+        .map(|line| {
+            let name = if seen.contains(&line.kind) {
+                String::new()
+            } else {
+                seen.push(line.kind);
+                format!("{} modes", line.kind)
+            };
+            Series::line(name, vec![0.0, max_rpm], vec![line.hz, line.hz])
+                .coloured(kind_colour(line.kind))
+        })
+        .collect()
+}
+
+/// Grey shades of the mesh-order lines: darker for higher stages.
+fn order_colour(stage: usize) -> (u8, u8, u8) {
+    [(90, 90, 90), (170, 40, 40), (40, 40, 160)][stage % 3]
+}
+
+/// `runup.csv`, `crossings.csv`, `campbell.csv`, `waterfall_sJ.csv`,
+/// `order_tracks_sJ.csv`, `summary.json`, `campbell.png`, `runup.png`,
+/// `waterfall_sJ.png`, `order_tracks_sJ.png`.
 pub fn write_campbell(dir: &Path, r: &CampbellResult) -> Result<Vec<Figure>> {
     write_result(dir, r)?;
-    let speeds: Vec<f64> = (0..=100)
-        .map(|i| r.max_speed_rpm * i as f64 / 100.0)
-        .collect();
+    write_records(&dir.join("campbell.csv"), &r.rows())?;
+    let speeds = vec![0.0, r.max_speed_rpm];
     let mut series = Vec::new();
     for (j, per_rpm) in r.mesh_orders_hz_per_rpm.iter().enumerate() {
         for h in 1..=r.harmonics {
-            series.push(Series::line(
-                format!("{h}×f_m stage {}", j + 1),
-                speeds.clone(),
-                speeds.iter().map(|n| h as f64 * per_rpm * n).collect(),
-            ));
+            series.push(
+                Series::line(
+                    if h == 1 {
+                        format!("stage {} mesh orders 1–{}", j + 1, r.harmonics)
+                    } else {
+                        String::new()
+                    },
+                    speeds.clone(),
+                    speeds.iter().map(|n| h as f64 * per_rpm * n).collect(),
+                )
+                .coloured(order_colour(j)),
+            );
         }
     }
-    let (mut nx, mut ny) = (Vec::new(), Vec::new());
-    for line in &r.natural {
-        for k in 0..=80 {
-            nx.push(r.max_speed_rpm * k as f64 / 80.0);
-            ny.push(line.hz);
-        }
-    }
-    series.push(Series::points(
-        "natural frequencies (mean stiffness)",
-        nx,
-        ny,
-    ));
-    series.push(Series::points(
-        "crossings (predicted resonances)",
-        r.crossings.iter().map(|c| c.speed_rpm).collect(),
-        r.crossings.iter().map(|c| c.mode_hz).collect(),
-    ));
+    series.extend(natural_series(r, r.max_speed_rpm));
+    series.push(
+        Series::points(
+            "crossings (predicted resonances)",
+            r.crossings.iter().map(|c| c.speed_rpm).collect(),
+            r.crossings.iter().map(|c| c.mode_hz).collect(),
+        )
+        .coloured((0, 0, 0)),
+    );
+    // The order lines run far above the highest natural line: clip the
+    // frequency axis there (an invisible point spans the frame).
+    let top = r.natural.iter().map(|l| l.hz).fold(0.0, f64::max) * 1.1;
+    let series: Vec<Series> = series.into_iter().map(|s| clip_to(s, top)).collect();
     line_plot(
         &dir.join("campbell.png"),
-        "Campbell diagram",
+        "Campbell diagram: natural frequencies by mode kind, mesh orders, crossings",
         "input speed [rpm]",
         "f [Hz]",
         series,
@@ -364,10 +470,144 @@ pub fn write_campbell(dir: &Path, r: &CampbellResult) -> Result<Vec<Figure>> {
             markers,
         },
     )?;
-    Ok(vec![
+    let mut figs = vec![
         Figure::new("campbell.png", "campbell"),
         Figure::new("runup.png", "runup"),
-    ])
+    ];
+    for w in &r.waterfalls {
+        let tag = w.channel.trim_end_matches("_ring_sensor_acc").to_string();
+        write_waterfall(dir, r, w, &tag)?;
+        figs.push(Figure::new(&format!("waterfall_{tag}.png"), "waterfall"));
+        figs.push(Figure::new(
+            &format!("order_tracks_{tag}.png"),
+            "order tracks",
+        ));
+    }
+    Ok(figs)
+}
+
+/// Keeps the points of a two-point line below `top`, cutting it there.
+fn clip_to(s: Series, top: f64) -> Series {
+    if s.points || s.x.len() != 2 || s.y[1] <= top || s.y[1] == s.y[0] {
+        return s;
+    }
+    let t = (top - s.y[0]) / (s.y[1] - s.y[0]);
+    Series {
+        x: vec![s.x[0], s.x[0] + t * (s.x[1] - s.x[0])],
+        y: vec![s.y[0], top],
+        ..s
+    }
+}
+
+/// `waterfall_{tag}.png` (amplitude in dB against speed and frequency, mesh
+/// orders and the Campbell natural lines drawn over it) and
+/// `order_tracks_{tag}.png`.
+fn write_waterfall(dir: &Path, r: &CampbellResult, w: &RunupWaterfall, tag: &str) -> Result<()> {
+    let fmax = r.natural.iter().map(|l| l.hz).fold(0.0, f64::max).max(1.0) * 1.1;
+    let bins = w
+        .frequencies_hz
+        .iter()
+        .take_while(|&&f| f <= fmax)
+        .count()
+        .max(2);
+    let z: Vec<Vec<f64>> = w
+        .amplitude
+        .iter()
+        .map(|row| to_db(&row[..bins.min(row.len())], 1.0))
+        .collect();
+    let hi = z
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hi = if hi.is_finite() { hi.ceil() } else { 0.0 };
+    let (n0, n1) = (
+        w.speed_rpm.first().copied().unwrap_or(0.0),
+        w.speed_rpm.last().copied().unwrap_or(1.0),
+    );
+    let mut overlays = Vec::new();
+    for (j, per_rpm) in r.mesh_orders_hz_per_rpm.iter().enumerate() {
+        for h in 1..=r.harmonics {
+            overlays.push(
+                Series::line(
+                    if h == 1 {
+                        format!("stage {} orders 1–{}", j + 1, r.harmonics)
+                    } else {
+                        String::new()
+                    },
+                    vec![n0, n1],
+                    vec![h as f64 * per_rpm * n0, h as f64 * per_rpm * n1],
+                )
+                .coloured(order_colour(j)),
+            );
+        }
+    }
+    overlays.extend(natural_series(r, n1).into_iter().map(|s| Series {
+        x: vec![n0, n1],
+        ..s
+    }));
+    heatmap(
+        &dir.join(format!("waterfall_{tag}.png")),
+        &HeatmapSpec {
+            title: format!(
+                "Run-up waterfall of {} (Hann, {} samples, hop {})",
+                w.channel, w.frame_len, w.hop
+            ),
+            x_label: "input speed [rpm]".into(),
+            y_label: "f [Hz]".into(),
+            z_label: "dB re 1 m/s²".into(),
+            x: w.speed_rpm.clone(),
+            y: w.frequencies_hz[..bins.min(w.frequencies_hz.len())].to_vec(),
+            z,
+            z_range: (hi - 60.0, hi),
+            overlays,
+        },
+    )?;
+    let markers: Vec<Marker> = r
+        .crossings
+        .iter()
+        .filter(|c| c.speed_rpm >= n0 && c.speed_rpm <= n1)
+        .map(|c| {
+            Marker::new(
+                MarkerKind::Natural,
+                c.speed_rpm,
+                format!("{}×{}", c.harmonic, c.stage),
+            )
+        })
+        .collect();
+    plot_marked(
+        &dir.join(format!("order_tracks_{tag}.png")),
+        &PlotSpec {
+            title: format!(
+                "Order tracks of {}; markers: crossings h×stage of the Campbell diagram",
+                w.channel
+            ),
+            x_label: "input speed [rpm]".into(),
+            y_label: "amplitude [dB re 1 m/s²]".into(),
+            series: w
+                .tracks
+                .iter()
+                .map(|t| {
+                    // Above Nyquist a track is NaN: draw the finite part.
+                    let (x, a): (Vec<f64>, Vec<f64>) = w
+                        .speed_rpm
+                        .iter()
+                        .zip(&t.amplitude)
+                        .filter(|(_, a)| a.is_finite())
+                        .map(|(n, a)| (*n, *a))
+                        .unzip();
+                    Series::line(
+                        format!("stage {} order {}", t.stage, t.harmonic),
+                        x,
+                        to_db(&a, 1.0),
+                    )
+                })
+                .collect(),
+            markers: vec![],
+        },
+        &markers,
+    )
 }
 
 /// `frequency_table.csv`, `mac.csv` (with shapes) and `modes_compare.json`.

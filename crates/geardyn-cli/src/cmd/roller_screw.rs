@@ -3,7 +3,7 @@
 use crate::common::{info, lib_error, load_params, out_dir, CommonArgs};
 use crate::output::{emit_json, write_result};
 use crate::plot::{
-    line_plot, plot_marked, plot_zoomed, to_db, Marker, MarkerKind, PlotSpec, Series,
+    line_plot, plot_marked, plot_stacked, plot_zoomed, to_db, Marker, MarkerKind, PlotSpec, Series,
 };
 use crate::report::Figure;
 use anyhow::Result;
@@ -308,26 +308,34 @@ pub fn write_clearance_sweep(dir: &Path, r: &ClearanceSweepResult) -> Result<Vec
             &r.reversing,
         ),
     ] {
-        let series = regime
+        // Small multiples, one clearance per panel on a shared frequency
+        // axis: overlaid, the spectra hid each other (only the last colour
+        // showed).
+        let specs: Vec<PlotSpec> = regime
             .cases
             .iter()
-            .map(|c| {
+            .enumerate()
+            .map(|(i, c)| {
                 let sp = &c.vibration.axial_spectrum;
                 let keep = sp.frequencies_hz.partition_point(|f| *f <= 6000.0);
-                Series::line(
-                    format!("b = {} µm", c.half_clearance_um),
-                    sp.frequencies_hz[..keep].to_vec(),
-                    sp.amplitude[..keep].to_vec(),
-                )
+                PlotSpec {
+                    title: if i == 0 {
+                        format!("{title}; b = {} µm", c.half_clearance_um)
+                    } else {
+                        format!("b = {} µm", c.half_clearance_um)
+                    },
+                    x_label: "f [Hz]".into(),
+                    y_label: "amplitude [m/s²]".into(),
+                    series: vec![Series::line(
+                        format!("b = {} µm", c.half_clearance_um),
+                        sp.frequencies_hz[..keep].to_vec(),
+                        sp.amplitude[..keep].to_vec(),
+                    )],
+                    markers: vec![],
+                }
             })
             .collect();
-        line_plot(
-            &dir.join(file),
-            &title,
-            "f [Hz]",
-            "amplitude [m/s²]",
-            series,
-        )?;
+        plot_stacked(&dir.join(file), &specs, 300)?;
         figs.push(Figure::new(file, "clearance sweep"));
     }
     Ok(figs)
@@ -357,12 +365,27 @@ pub fn write_fault(dir: &Path, r: &FaultResult) -> Result<Vec<Figure>> {
             )
         })
         .collect();
-    line_plot(
+    let markers: Vec<Marker> = r
+        .conditions
+        .first()
+        .map(|g| {
+            vec![Marker::new(
+                MarkerKind::Order,
+                g.vibration.mesh_frequency_hz,
+                "f_m",
+            )]
+        })
+        .unwrap_or_default();
+    plot_marked(
         &dir.join("fault_spectra.png"),
-        "Nut circumferential spectra around f_m: healthy vs faults",
-        "f [Hz]",
-        "amplitude [m/s²]",
-        series,
+        &PlotSpec {
+            title: "Nut circumferential spectra around f_m: healthy vs faults".into(),
+            x_label: "f [Hz]".into(),
+            y_label: "amplitude [m/s²]".into(),
+            series,
+            markers: vec![],
+        },
+        &markers,
     )?;
     Ok(vec![Figure::new("fault_spectra.png", "faults")])
 }

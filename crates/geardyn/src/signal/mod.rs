@@ -41,6 +41,7 @@ mod features;
 mod peaks;
 mod spectrum;
 mod stats;
+mod stft;
 mod welch;
 mod window;
 
@@ -57,5 +58,6 @@ pub use self::stats::{
     last_window, order_table, point_sample, rms_envelope, series_stats, to_db, OrderPeak,
     SeriesStats,
 };
+pub use self::stft::{stft, Stft};
 pub use self::welch::{welch_psd, Psd, MIN_SEGMENT_LEN};
 pub use self::window::Window;

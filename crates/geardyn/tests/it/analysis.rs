@@ -137,3 +137,100 @@ fn summaries_expose_scalars_by_path() {
     assert!(scalar(&s, "screw_roller_thread.pair").is_some());
     assert!(scalar(&s, "no.such.path").is_none());
 }
+
+#[test]
+fn runup_order_one_track_peaks_where_the_mesh_frequency_crosses_a_natural_frequency() {
+    // Physics: a mesh order excites a mode most where its frequency
+    // h·f_m(n) equals the natural frequency (the Campbell crossing); with a
+    // linear ramp the response peaks there, late by the sweep's lag.
+    let f: PlanetaryFile =
+        from_document(Scenario::example("planetary").unwrap().document, "test").unwrap();
+    let r = planetary::campbell(&f, &Silent).unwrap();
+    let w = &r.waterfalls[0];
+    assert_eq!(w.channel, "s1_ring_sensor_acc");
+    // Frames are centred at (m·hop + N/2)/fs and their speeds follow the ramp.
+    assert!(w.speed_rpm.windows(2).all(|p| p[1] > p[0]));
+    let t = w
+        .tracks
+        .iter()
+        .find(|t| t.stage == 1 && t.harmonic == 1)
+        .unwrap();
+    let crossings: Vec<f64> = r
+        .crossings
+        .iter()
+        .filter(|c| c.stage == 1 && c.harmonic == 1)
+        .map(|c| c.speed_rpm)
+        .collect();
+    let nearest = crossings
+        .iter()
+        .copied()
+        .min_by(|a, b| {
+            (a - t.peak_speed_rpm)
+                .abs()
+                .total_cmp(&(b - t.peak_speed_rpm).abs())
+        })
+        .unwrap();
+    eprintln!(
+        "order-1 track peak {} m/s² at {} rpm ({} Hz); nearest crossing {} rpm; crossings {:?}",
+        t.peak_amplitude, t.peak_speed_rpm, t.peak_hz, nearest, crossings
+    );
+    // Speed moved per frame: (to − from)/duration · N/fs.
+    let frame_rpm = (r.runup.to_rpm - r.runup.from_rpm) / r.runup.duration_s * w.frame_len as f64
+        / f.time.output_rate_hz;
+    assert!(
+        (t.peak_speed_rpm - nearest).abs() <= frame_rpm,
+        "peak at {} rpm, crossing at {nearest} rpm, one frame spans {frame_rpm} rpm",
+        t.peak_speed_rpm
+    );
+}
+
+#[test]
+fn mode_drawing_geometry_puts_planets_on_the_carrier_circle_and_rotates_their_frames() {
+    // Geometry: planet n sits at r_c (cos ψ_n, sin ψ_n); in a rotational
+    // mode (Lin & Parker 1999: identical planet motion in the carrier frame,
+    // no central translation) the fixed-frame planet translations are one
+    // vector rotated by ψ_n.
+    let f = short_reducer(0.02, 0.01);
+    let r = planetary::modes(&f).unwrap();
+    let p = f.to_params().unwrap();
+    let rc = p.stages[0].carrier.radius;
+    let j = r
+        .modes
+        .iter()
+        .position(|m| m.kind == "rotational" && m.hz > 0.0)
+        .unwrap();
+    let shapes = r.body_shapes(j);
+    let planets: Vec<_> = shapes
+        .iter()
+        .filter(|b| b.body.stage == 1 && b.body.name.starts_with('p'))
+        .collect();
+    assert_eq!(planets.len(), p.stages[0].planet_angles.len());
+    let peak = shapes
+        .iter()
+        .map(|b| b.translation.0.hypot(b.translation.1).max(b.rotation.abs()))
+        .fold(0.0, f64::max);
+    for b in &shapes {
+        if !b.body.name.starts_with('p') {
+            assert!(
+                b.translation.0.hypot(b.translation.1) < 1e-6 * peak,
+                "{b:?}"
+            );
+        }
+    }
+    let first = planets[0];
+    let psi0 = first.body.frame_angle;
+    for (b, psi) in planets.iter().zip(&p.stages[0].planet_angles) {
+        let (x, y) = b.body.centre;
+        assert!((x - rc * psi.cos()).abs() < 1e-12 && (y - rc * psi.sin()).abs() < 1e-12);
+        let (s, c) = (psi - psi0).sin_cos();
+        let (tx, ty) = first.translation;
+        let expected = (tx * c - ty * s, tx * s + ty * c);
+        assert!(
+            (b.translation.0 - expected.0).abs() < 1e-6 * peak
+                && (b.translation.1 - expected.1).abs() < 1e-6 * peak,
+            "{:?} vs {expected:?}",
+            b.translation
+        );
+        assert!((b.rotation - first.rotation).abs() < 1e-6 * peak);
+    }
+}

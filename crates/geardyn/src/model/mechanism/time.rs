@@ -29,6 +29,11 @@ pub struct MechanismTime {
     pub steady: Vec<ColumnStats>,
     /// Work counters.
     pub stats: Stats,
+    /// Output sample rate `[run] sample_rate_hz` [Hz].
+    pub sample_rate_hz: f64,
+    /// Mesh frequency of every mesh at the reference speed,
+    /// `f_m = ρ Ω_ref / 2π` [Hz], as `(mesh name, f_m)`.
+    pub mesh_hz: Vec<(String, f64)>,
     /// `t` [s] and every output (every coordinate, velocity and acceleration
     /// without `[[output]]`).
     #[serde(skip)]
@@ -117,6 +122,17 @@ pub fn time(file: &MechanismFile, monitor: &dyn Monitor) -> Result<MechanismTime
         method: method.name(),
         steady,
         stats: outcome.stats,
+        sample_rate_hz: run.sample_rate_hz,
+        mesh_hz: m
+            .meshes
+            .iter()
+            .map(|r| {
+                (
+                    r.name.clone(),
+                    r.phase_rate * m.reference_speed / std::f64::consts::TAU,
+                )
+            })
+            .collect(),
         series,
     })
 }

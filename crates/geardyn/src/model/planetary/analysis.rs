@@ -10,7 +10,7 @@ use super::transient::{alias_warnings, run_transient, AliasWarning};
 use crate::integrate::{Method, Monitor, Monitored, Recorder, Span, Stats};
 use crate::signal::{
     amplitude_spectrum, decimate, find_peaks, point_sample, rms_envelope, series_stats,
-    sideband_amplitudes, usable_band_hz, Peak, SeriesStats, Sidebands, Window,
+    sideband_amplitudes, stft, usable_band_hz, Peak, SeriesStats, Sidebands, Window,
 };
 use crate::system::StructuralSystem;
 use crate::table::{columns, Table, Tables};
@@ -76,6 +76,110 @@ pub struct ModesResult {
     /// Strain-energy fraction of element `e` in mode `j`: `strain_energy[j][e]` [-].
     #[serde(skip)]
     pub strain_energy: Vec<Vec<f64>>,
+    /// Where each body sits and which coordinates move it (for drawing the
+    /// shapes on the mechanism, [`ModesResult::body_shapes`]).
+    pub bodies: Vec<BodyGeometry>,
+}
+
+/// A body of the train at rest: a circle in its stage's plane.
+///
+/// ```text
+/// centre: sun, ring, carrier (0, 0); planet n (r_c cos ψ_n, r_c sin ψ_n)   [m]
+/// radius: base radius (carrier: planet-centre radius r_c)                [m]
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BodyGeometry {
+    /// 1-based stage.
+    pub stage: usize,
+    /// `sun`, `ring`, `carrier` or `p1`, `p2`, ….
+    pub name: String,
+    /// Centre at rest `(x, y)` [m].
+    pub centre: (f64, f64),
+    /// Drawn radius [m].
+    pub radius: f64,
+    /// Angle `ψ` of the body's translation frame [rad]: 0 for the central
+    /// members (fixed `x, y`), the planet's position angle for a planet
+    /// (`ζ` radial, `η` tangential, in the carrier frame).
+    pub frame_angle: f64,
+    /// Indices of its translations `(x, y)` or `(ζ, η)`; `None` in the torsional form.
+    pub translation: Option<(usize, usize)>,
+    /// Index of its rotation coordinate `u = r θ`.
+    pub rotation: usize,
+}
+
+/// One body's displacement in a mode shape, in the fixed frame.
+///
+/// ```text
+/// (dx, dy) = R(ψ) · (q_a, q_b)   [shape units, m for a mass-normalised shape ×√kg]
+/// u        = q_u = r θ           arc of the rotation at the drawn radius
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BodyShape {
+    /// The body.
+    pub body: BodyGeometry,
+    /// Translation `(dx, dy)` in the fixed frame (0 in the torsional form).
+    pub translation: (f64, f64),
+    /// Rotation coordinate `u = r θ`.
+    pub rotation: f64,
+}
+
+impl ModesResult {
+    /// Every body's displacement in mode `mode` (0-based); empty for a mode
+    /// out of range.
+    pub fn body_shapes(&self, mode: usize) -> Vec<BodyShape> {
+        let Some(q) = self.shapes.get(mode) else {
+            return Vec::new();
+        };
+        let at = |i: usize| q.get(i).copied().unwrap_or(0.0);
+        self.bodies
+            .iter()
+            .map(|b| {
+                let translation = b.translation.map_or((0.0, 0.0), |(i, j)| {
+                    let (a, c) = (at(i), at(j));
+                    let (sn, cs) = b.frame_angle.sin_cos();
+                    (a * cs - c * sn, a * sn + c * cs)
+                });
+                BodyShape {
+                    body: b.clone(),
+                    translation,
+                    rotation: at(b.rotation),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The bodies of `train` at rest (see [`BodyGeometry`]).
+pub fn body_geometry(train: &PlanetaryTrain) -> Vec<BodyGeometry> {
+    use super::params::Member;
+    let mut out = Vec::new();
+    for (j, (s, l)) in train.params.stages.iter().zip(&train.layout).enumerate() {
+        let trans = |first: usize| (l.per_body == 3).then_some((first, first + 1));
+        for m in [Member::Ring, Member::Carrier, Member::Sun] {
+            out.push(BodyGeometry {
+                stage: j + 1,
+                name: m.name().into(),
+                centre: (0.0, 0.0),
+                radius: s.body(m).radius,
+                frame_angle: 0.0,
+                translation: trans(l.central[m.index()]),
+                rotation: l.u(m),
+            });
+        }
+        let rc = s.carrier.radius;
+        for (n, &psi) in s.planet_angles.iter().enumerate() {
+            out.push(BodyGeometry {
+                stage: j + 1,
+                name: format!("p{}", n + 1),
+                centre: (rc * psi.cos(), rc * psi.sin()),
+                radius: s.planet.radius,
+                frame_angle: psi,
+                translation: trans(l.planets[n]),
+                rotation: l.planet_u(n),
+            });
+        }
+    }
+    out
 }
 
 impl Tables for ModesResult {
@@ -183,6 +287,7 @@ pub fn modes_result(train: &PlanetaryTrain, a: &ModalAnalysis) -> ModesResult {
             .map(|j| a.modes.shape(j).unwrap_or(&[]).to_vec())
             .collect(),
         strain_energy: strain,
+        bodies: body_geometry(train),
     }
 }
 
@@ -557,15 +662,225 @@ pub struct CampbellResult {
     pub crossings: Vec<Crossing>,
     /// The run-up.
     pub runup: Runup,
+    /// Waterfall (short-time spectra against speed) and order tracks of every
+    /// stage's ring sensor during the run-up.
+    pub waterfalls: Vec<RunupWaterfall>,
     /// RMS envelope: `speed_rpm` and one `s{j}_ring_sensor_rms` column per stage.
     #[serde(skip)]
     pub envelope: Table,
 }
 
+impl CampbellResult {
+    /// The rows of `campbell.csv`: every (stage, mesh harmonic, natural line)
+    /// pair with its crossing speed (see [`CampbellRow`]), stage-major.
+    pub fn rows(&self) -> Vec<CampbellRow> {
+        let mut rows = Vec::new();
+        for (j, per_rpm) in self.mesh_orders_hz_per_rpm.iter().enumerate() {
+            for h in 1..=self.harmonics {
+                for (i, line) in self.natural.iter().enumerate() {
+                    let n = line.hz / (h as f64 * per_rpm);
+                    rows.push(CampbellRow {
+                        stage: j + 1,
+                        harmonic: h,
+                        order_hz_per_rpm: h as f64 * per_rpm,
+                        mode_index: i,
+                        mode_hz: line.hz,
+                        mode_kind: line.kind,
+                        crossing_speed_rpm: (n <= self.max_speed_rpm).then_some(n),
+                    });
+                }
+            }
+        }
+        rows
+    }
+}
+
+/// One row of the Campbell table: the order line `f = h · f_m,j(n)` of stage
+/// `j`'s mesh harmonic `h` against one natural line `f_i`.
+///
+/// ```text
+/// f_m,j(n) = n · order_hz_per_rpm / h          [Hz], n input speed [rpm]
+/// crossing_speed_rpm = f_i / order_hz_per_rpm   [rpm], if ≤ max_speed_rpm
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CampbellRow {
+    /// 1-based stage.
+    pub stage: usize,
+    /// Mesh harmonic `h`.
+    pub harmonic: usize,
+    /// Slope of the order line `h · f_m,j / n` [Hz/rpm].
+    pub order_hz_per_rpm: f64,
+    /// Index into [`CampbellResult::natural`].
+    pub mode_index: usize,
+    /// The natural frequency [Hz].
+    pub mode_hz: f64,
+    /// Its kind (`rotational`, `translational`, `planet`, `mixed`).
+    pub mode_kind: &'static str,
+    /// Input speed where the order line crosses it [rpm]; `None` above the
+    /// diagram's highest speed.
+    pub crossing_speed_rpm: Option<f64>,
+}
+
+/// Frame length of the run-up waterfall \[s\] (512 samples at 8192 Hz:
+/// bins of 16 Hz).
+pub const WATERFALL_FRAME_S: f64 = 0.0625;
+/// Overlap of the run-up waterfall's frames [-].
+pub const WATERFALL_OVERLAP: f64 = 0.75;
+
+/// Amplitude of one mesh order along the run-up.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OrderTrack {
+    /// 1-based stage of the mesh.
+    pub stage: usize,
+    /// Mesh harmonic `h`.
+    pub harmonic: usize,
+    /// Tracked frequency `h · f_m,j(n_m)` at each frame [Hz].
+    pub hz: Vec<f64>,
+    /// Amplitude there ([`crate::signal::Stft::order_track`]); `NaN` above Nyquist [m/s²].
+    pub amplitude: Vec<f64>,
+    /// Largest finite amplitude of the track [m/s²].
+    pub peak_amplitude: f64,
+    /// Input speed at that frame [rpm].
+    pub peak_speed_rpm: f64,
+    /// Tracked frequency at that frame [Hz].
+    pub peak_hz: f64,
+}
+
+/// Waterfall of one channel during the run-up: Hann-windowed short-time
+/// amplitude spectra ([`crate::signal::stft`], frames of
+/// [`WATERFALL_FRAME_S`], overlap [`WATERFALL_OVERLAP`], mean removed) with the
+/// input speed at each frame centre, and the mesh-order tracks.
+///
+/// ```text
+/// amplitude[m][k] = c_k · |Σ_n x[m·hop+n] w[n] e^{-2πikn/N}| / Σ w   [m/s²]
+/// speed_rpm[m]    = n(t_m),   t_m = (m·hop + N/2)/fs                  [rpm]
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunupWaterfall {
+    /// Output name (`s1_ring_sensor_acc`).
+    pub channel: String,
+    /// Frame length \[samples\].
+    pub frame_len: usize,
+    /// Hop \[samples\].
+    pub hop: usize,
+    /// Window (`hann`).
+    pub window: &'static str,
+    /// Frame centre times \[s\].
+    pub time_s: Vec<f64>,
+    /// Input speed at each frame centre [rpm].
+    pub speed_rpm: Vec<f64>,
+    /// Bin frequencies [Hz].
+    pub frequencies_hz: Vec<f64>,
+    /// Peak amplitude of frame `m`, bin `k` [m/s²].
+    #[serde(skip)]
+    pub amplitude: Vec<Vec<f64>>,
+    /// Every stage's mesh harmonics `1 … harmonics` tracked.
+    pub tracks: Vec<OrderTrack>,
+}
+
+impl RunupWaterfall {
+    /// The matrix in long form: `t_s`, `speed_rpm`, `hz`, `amplitude` (one row
+    /// per frame and bin, frames outer).
+    pub fn long_table(&self) -> Table {
+        let bins = self.frequencies_hz.len();
+        let mut cols: [Vec<f64>; 4] = Default::default();
+        for (m, row) in self.amplitude.iter().enumerate() {
+            for (k, a) in row.iter().enumerate().take(bins) {
+                cols[0].push(self.time_s[m]);
+                cols[1].push(self.speed_rpm[m]);
+                cols[2].push(self.frequencies_hz[k]);
+                cols[3].push(*a);
+            }
+        }
+        let [t, n, f, a] = cols;
+        columns(vec![
+            ("t_s", t),
+            ("speed_rpm", n),
+            ("hz", f),
+            ("amplitude", a),
+        ])
+    }
+
+    /// The order tracks: `t_s`, `speed_rpm` and, per track, `s{j}_h{h}_hz`
+    /// and `s{j}_h{h}_amplitude`.
+    pub fn track_table(&self) -> Table {
+        let mut cols = vec![
+            ("t_s".to_string(), self.time_s.clone()),
+            ("speed_rpm".to_string(), self.speed_rpm.clone()),
+        ];
+        for tr in &self.tracks {
+            let tag = format!("s{}_h{}", tr.stage, tr.harmonic);
+            cols.push((format!("{tag}_hz"), tr.hz.clone()));
+            cols.push((format!("{tag}_amplitude"), tr.amplitude.clone()));
+        }
+        columns(cols)
+    }
+}
+
+/// The waterfall of `x` (sampled at `fs` from `t = 0`, input speed `speed`
+/// [rad/s] per sample) with the order tracks of every stage's mesh harmonics
+/// `1 … harmonics` (`per_rpm[j]`: stage `j`'s mesh frequency per input rpm).
+fn runup_waterfall(
+    channel: &str,
+    x: &[f64],
+    speed: &[f64],
+    fs: f64,
+    per_rpm: &[f64],
+    harmonics: usize,
+) -> Result<RunupWaterfall> {
+    let frame_len = ((WATERFALL_FRAME_S * fs).round() as usize).max(2);
+    let s = stft(x, fs, frame_len, WATERFALL_OVERLAP, Window::Hann, true).map_err(|e| {
+        Error::from(e).context(format!("planetary campbell: waterfall of {channel}"))
+    })?;
+    let to_rpm = 30.0 / std::f64::consts::PI;
+    let speed_rpm: Vec<f64> = (0..s.times_s.len())
+        .map(|m| speed.get(s.centre_index(m)).copied().unwrap_or(f64::NAN) * to_rpm)
+        .collect();
+    let mut tracks = Vec::new();
+    for (j, per) in per_rpm.iter().enumerate() {
+        let reference: Vec<f64> = speed_rpm.iter().map(|n| per * n).collect();
+        for h in 1..=harmonics {
+            let amplitude = s.order_track(&reference, h as f64);
+            let best = amplitude
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| a.is_finite())
+                .fold(None, |b: Option<(usize, f64)>, (m, &a)| {
+                    if b.is_none_or(|b| a > b.1) {
+                        Some((m, a))
+                    } else {
+                        b
+                    }
+                });
+            let (m, peak) = best.unwrap_or((0, f64::NAN));
+            tracks.push(OrderTrack {
+                stage: j + 1,
+                harmonic: h,
+                hz: reference.iter().map(|f| h as f64 * f).collect(),
+                peak_amplitude: peak,
+                peak_speed_rpm: speed_rpm.get(m).copied().unwrap_or(f64::NAN),
+                peak_hz: h as f64 * reference.get(m).copied().unwrap_or(f64::NAN),
+                amplitude,
+            });
+        }
+    }
+    Ok(RunupWaterfall {
+        channel: channel.into(),
+        frame_len: s.frame_len,
+        hop: s.hop,
+        window: "hann",
+        time_s: s.times_s,
+        speed_rpm,
+        frequencies_hz: s.frequencies_hz,
+        amplitude: s.amplitude,
+        tracks,
+    })
+}
+
 impl Tables for CampbellResult {
     fn tables(&self) -> Vec<(String, Table)> {
         let c = &self.crossings;
-        vec![
+        let mut out = vec![
             ("runup".into(), self.envelope.clone()),
             (
                 "crossings".into(),
@@ -577,7 +892,13 @@ impl Tables for CampbellResult {
                     ("speed_rpm", c.iter().map(|x| x.speed_rpm).collect()),
                 ]),
             ),
-        ]
+        ];
+        for w in &self.waterfalls {
+            let tag = w.channel.trim_end_matches("_ring_sensor_acc");
+            out.push((format!("waterfall_{tag}"), w.long_table()));
+            out.push((format!("order_tracks_{tag}"), w.track_table()));
+        }
+        out
     }
 }
 
@@ -652,6 +973,13 @@ pub fn campbell(
     let win = (0.05 * fs) as usize;
     let speed = rec.column("input_speed").unwrap_or_default();
     let stages = runup.params.stages.len();
+    let per_rpm: Vec<f64> = kin.iter().map(|k| k.mesh / 60.0).collect();
+    let mut waterfalls = Vec::with_capacity(stages);
+    for j in 1..=stages {
+        let ch = format!("s{j}_ring_sensor_acc");
+        let x = rec.column(&ch).unwrap_or_default();
+        waterfalls.push(runup_waterfall(&ch, &x, &speed, fs, &per_rpm, c.harmonics)?);
+    }
     let mut env_cols: Vec<(String, Vec<f64>)> = vec![("speed_rpm".into(), Vec::new())];
     let mut peaks = Vec::new();
     for j in 1..=stages {
@@ -691,7 +1019,7 @@ pub fn campbell(
         max_speed_rpm: c.max_speed_rpm,
         harmonics: c.harmonics,
         natural,
-        mesh_orders_hz_per_rpm: kin.iter().map(|k| k.mesh / 60.0).collect(),
+        mesh_orders_hz_per_rpm: per_rpm,
         crossings,
         runup: Runup {
             from_rpm: c.runup_from_rpm,
@@ -700,6 +1028,7 @@ pub fn campbell(
             stats: outcome.stats,
             peaks,
         },
+        waterfalls,
         envelope: columns(env_cols),
     })
 }
