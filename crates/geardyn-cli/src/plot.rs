@@ -745,7 +745,7 @@ impl Figure for HeatmapSpec {
             }
             if run.len() > 1 {
                 chart
-                    .draw_series(LineSeries::new(run, colour.stroke_width(2)))
+                    .draw_series(LineSeries::new(run, colour.stroke_width(1)))
                     .map_err(e)?;
             }
             if !s.name.is_empty() {

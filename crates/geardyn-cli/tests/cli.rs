@@ -494,3 +494,75 @@ fn a_streamed_time_csv_is_complete_and_agrees_with_json() {
     assert_eq!(bare["samples"], 10_001);
     assert!(text.starts_with("t,dte,"), "{}", &text[..40]);
 }
+
+/// `planetary campbell -o`: `campbell.csv` lists every (stage, harmonic,
+/// natural line) with its crossing speed on the order line
+/// (`f_i = order_hz_per_rpm · n`, closed form), the waterfall and the order
+/// tracks are written with their figures (PNG and SVG), and `planetary
+/// modes -o` draws the shapes on the mechanism.
+#[test]
+fn campbell_writes_its_table_waterfall_and_order_tracks() {
+    let dir = tmp("campbell");
+    let out = dir.join("c");
+    let o = geardyn(&[
+        "planetary",
+        "campbell",
+        "--set",
+        "campbell.runup_duration_s=0.3",
+        "--set",
+        "campbell.runup_from_rpm=1000",
+        "--set",
+        "campbell.runup_to_rpm=1300",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("campbell.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "stage,harmonic,order_hz_per_rpm,mode_index,mode_hz,mode_kind,crossing_speed_rpm"
+    );
+    let mut crossings = 0;
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        assert_eq!(c.len(), 7, "{l}");
+        assert!(
+            ["rotational", "translational", "planet", "mixed"].contains(&c[5]),
+            "{l}"
+        );
+        if !c[6].is_empty() {
+            let (k, f, n): (f64, f64, f64) = (
+                c[2].parse().unwrap(),
+                c[4].parse().unwrap(),
+                c[6].parse().unwrap(),
+            );
+            assert!((k * n - f).abs() < 1e-9 * f, "{l}");
+            assert!(n <= 3000.0, "{l}");
+            crossings += 1;
+        }
+    }
+    assert!(crossings > 0);
+    for f in [
+        "campbell.png",
+        "campbell.svg",
+        "waterfall_s1.png",
+        "waterfall_s1.svg",
+        "waterfall_s1.csv",
+        "order_tracks_s1.png",
+        "order_tracks_s1.csv",
+        "order_tracks_s2.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing: {:?}", names_in(&out));
+    }
+    let tracks = std::fs::read_to_string(out.join("order_tracks_s1.csv")).unwrap();
+    assert!(tracks
+        .lines()
+        .next()
+        .unwrap()
+        .starts_with("t_s,speed_rpm,s1_h1_hz,s1_h1_amplitude,"));
+    let m = dir.join("m");
+    let o = geardyn(&["planetary", "modes", "-o", m.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(m.join("mode_drawing.png").is_file() && m.join("mode_drawing.svg").is_file());
+}

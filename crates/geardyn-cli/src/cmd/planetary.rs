@@ -436,10 +436,14 @@ pub fn write_campbell(dir: &Path, r: &CampbellResult) -> Result<Vec<Figure>> {
     // The order lines run far above the highest natural line: clip the
     // frequency axis there (an invisible point spans the frame).
     let top = r.natural.iter().map(|l| l.hz).fold(0.0, f64::max) * 1.1;
-    let series: Vec<Series> = series.into_iter().map(|s| clip_to(s, top)).collect();
+    let series: Vec<Series> = if top > 0.0 {
+        series.into_iter().map(|s| clip_to(s, top)).collect()
+    } else {
+        series
+    };
     line_plot(
         &dir.join("campbell.png"),
-        "Campbell diagram: natural frequencies by mode kind, mesh orders, crossings",
+        "Campbell diagram (natural lines by mode kind)",
         "input speed [rpm]",
         "f [Hz]",
         series,
@@ -567,22 +571,19 @@ fn write_waterfall(dir: &Path, r: &CampbellResult, w: &RunupWaterfall, tag: &str
     let markers: Vec<Marker> = r
         .crossings
         .iter()
-        .filter(|c| c.speed_rpm >= n0 && c.speed_rpm <= n1)
+        .filter(|c| c.harmonic == 1 && c.speed_rpm >= n0 && c.speed_rpm <= n1)
         .map(|c| {
             Marker::new(
-                MarkerKind::Natural,
+                MarkerKind::Other,
                 c.speed_rpm,
-                format!("{}×{}", c.harmonic, c.stage),
+                format!("{:.0} Hz ×f_m{}", c.mode_hz, c.stage),
             )
         })
         .collect();
     plot_marked(
         &dir.join(format!("order_tracks_{tag}.png")),
         &PlotSpec {
-            title: format!(
-                "Order tracks of {}; markers: crossings h×stage of the Campbell diagram",
-                w.channel
-            ),
+            title: format!("Order tracks of {} (lines: crossings)", w.channel),
             x_label: "input speed [rpm]".into(),
             y_label: "amplitude [dB re 1 m/s²]".into(),
             series: w

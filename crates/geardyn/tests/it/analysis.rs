@@ -143,8 +143,17 @@ fn runup_order_one_track_peaks_where_the_mesh_frequency_crosses_a_natural_freque
     // Physics: a mesh order excites a mode most where its frequency
     // h·f_m(n) equals the natural frequency (the Campbell crossing); with a
     // linear ramp the response peaks there, late by the sweep's lag.
-    let f: PlanetaryFile =
-        from_document(Scenario::example("planetary").unwrap().document, "test").unwrap();
+    // The ramp 1300 → 2300 rpm in 1 s brackets the stage-1 first-order
+    // crossings at 1585, 1668 and 1761 rpm (translational modes 416, 438,
+    // 462 Hz) and no other below 2424 rpm; measured (this scenario): the
+    // track peaks at 1784 rpm (468 Hz), 74 m/s² against 1.7 m/s² in the
+    // first frame at 1300 rpm.
+    let mut s = Scenario::example("planetary").unwrap();
+    s.set("campbell.runup_from_rpm", toml::Value::Float(1300.0))
+        .unwrap();
+    s.set("campbell.runup_to_rpm", toml::Value::Float(2300.0))
+        .unwrap();
+    let f: PlanetaryFile = from_document(s.document, "test").unwrap();
     let r = planetary::campbell(&f, &Silent).unwrap();
     let w = &r.waterfalls[0];
     assert_eq!(w.channel, "s1_ring_sensor_acc");
@@ -181,6 +190,13 @@ fn runup_order_one_track_peaks_where_the_mesh_frequency_crosses_a_natural_freque
         (t.peak_speed_rpm - nearest).abs() <= frame_rpm,
         "peak at {} rpm, crossing at {nearest} rpm, one frame spans {frame_rpm} rpm",
         t.peak_speed_rpm
+    );
+    // A resonance, not the background: far above the track off resonance.
+    assert!(
+        t.peak_amplitude > 10.0 * t.amplitude[0],
+        "{} vs {}",
+        t.peak_amplitude,
+        t.amplitude[0]
     );
 }
 

@@ -13,4 +13,5 @@ mod nonlinear;
 mod planetary;
 mod reference;
 mod roller_screw;
+mod stft;
 mod study;
