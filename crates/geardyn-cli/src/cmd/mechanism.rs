@@ -101,6 +101,12 @@ pub fn run(cmd: Command) -> Result<()> {
                 None => mechanism::time_streamed(&file, &Bar::new(), &mut Discard)
                     .map_err(lib_error(&label))?,
             };
+            crate::common::warn_aliasing(
+                "mechanism output",
+                &r.mesh_hz,
+                r.sample_rate_hz,
+                "run.sample_rate_hz",
+            );
             if common.json {
                 emit_json(&r)?;
             }

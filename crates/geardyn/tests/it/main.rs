@@ -15,4 +15,5 @@ mod planetary;
 mod reference;
 mod roller_screw;
 mod streaming;
+mod stft;
 mod study;
