@@ -147,6 +147,27 @@ impl Work {
     }
 }
 
+/// Coefficients `r1..r5` of the 4th-order continuous extension of the step
+/// of length `h` from `y` to `y_new` (HNW I §II.6, `DOPRI5`'s `CONTD5`).
+#[inline]
+fn build_dense(
+    r: &mut [Vec<f64>; 5],
+    h: f64,
+    y: &[f64],
+    y_new: &[f64],
+    [k1, k3, k4, k5, k6, k7]: [&[f64]; 6],
+) {
+    for i in 0..y.len() {
+        let dy = y_new[i] - y[i];
+        let bspl = h * k1[i] - dy;
+        r[0][i] = y[i];
+        r[1][i] = dy;
+        r[2][i] = bspl;
+        r[3][i] = dy - h * k7[i] - bspl;
+        r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    }
+}
+
 /// Dense output at fraction `theta` of the last step.
 #[inline]
 fn dense(r: &[Vec<f64>; 5], theta: f64, out: &mut [f64]) {
@@ -239,6 +260,9 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
     let mut attempts: u64 = 0;
     let mut last_progress = 0.0;
     let mut rejected_last = false;
+    // The step size of the smooth dynamics before a trial straddled a
+    // switching surface: where the integration restarts after the event.
+    let mut h_regime: Option<f64> = None;
 
     while t < span.t_end {
         if attempts >= s.max_steps {
@@ -307,21 +331,47 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
         }
         if err > 1.0 {
             stats.rejected_steps += 1;
-            h *= (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
+            let shrunk = h * (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
             rejected_last = true;
+            // A trial that straddles a switching surface fails on the kink,
+            // not on the smooth dynamics: retry with the step that ends just
+            // past the surface as the trial's dense output places it, instead
+            // of shrinking blindly (one retry instead of several).
+            if locate {
+                system.switching_functions(t_new, &w.y_new, &mut w.g_new);
+                if w.g_old.iter().zip(&w.g_new).any(|(a, b)| crossed(*a, *b)) {
+                    stats.event_rejected_steps += 1;
+                    build_dense(&mut w.r, h, y, &w.y_new, [k1, k3, k4, k5, k6, k7]);
+                    let mut best = 1.0_f64;
+                    for gi in 0..n_g {
+                        if crossed(w.g_old[gi], w.g_new[gi]) {
+                            best = best.min(locate_root(
+                                system,
+                                &w.r,
+                                t,
+                                h,
+                                gi,
+                                w.g_old[gi],
+                                w.g_new[gi],
+                                s.event_tolerance / h,
+                                &mut w.xs,
+                                &mut w.g_tmp,
+                            ));
+                        }
+                    }
+                    if h_regime.is_none() {
+                        h_regime = Some(h);
+                    }
+                    // At least a resolvable step.
+                    h = (best * h).max(16.0 * f64::EPSILON * t.abs().max(h));
+                    continue;
+                }
+            }
+            h = shrunk;
             continue;
         }
         // Accepted: build the dense output.
-        for i in 0..n {
-            let dy = w.y_new[i] - y[i];
-            let bspl = h * k1[i] - dy;
-            w.r[0][i] = y[i];
-            w.r[1][i] = dy;
-            w.r[2][i] = bspl;
-            w.r[3][i] = dy - h * k7[i] - bspl;
-            w.r[4][i] =
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-        }
+        build_dense(&mut w.r, h, y, &w.y_new, [k1, k3, k4, k5, k6, k7]);
         let mut t_end_step = t_new;
         let mut theta_end = 1.0;
         let mut event_index: Option<usize> = None;
@@ -374,7 +424,9 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
             next_sample += 1;
         }
         stats.steps += 1;
+        let mut event_here = false;
         if let Some(gi) = event_index.filter(|_| theta_end < 1.0) {
+            event_here = true;
             // Restart just past the surface: the state from the dense output.
             dense(&w.r, theta_end, &mut w.y);
             t = t_end_step;
@@ -394,6 +446,7 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
                 // A crossing located at the step end (θ = 1): the end state is past it.
                 for j in 0..n_g {
                     if crossed(w.g_old[j], w.g_new[j]) {
+                        event_here = true;
                         stats.events[j] += 1;
                         observer.event(t_new, j, &w.y_new);
                     }
@@ -416,11 +469,21 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
         }
         // Next step size (no growth right after a rejection, HNW).
         let mut factor = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
-        if rejected_last {
+        if rejected_last && !event_here {
             factor = factor.min(1.0);
         }
+        h *= factor;
+        if event_here {
+            // Restart from the event with the step of the smooth dynamics
+            // before the surface (the kink, not the flow, cut the steps).
+            if let Some(hr) = h_regime.take() {
+                h = h.max(hr);
+            }
+        } else if !rejected_last {
+            h_regime = None;
+        }
         rejected_last = false;
-        h = (h * factor).min(s.max_step);
+        h = h.min(s.max_step);
         let frac = (t - span.t0) / (span.t_end - span.t0);
         let report = frac - last_progress >= 0.01;
         if report {

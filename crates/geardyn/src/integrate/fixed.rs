@@ -1,6 +1,6 @@
 //! Fixed-step explicit methods: forward Euler and classical RK4.
 use super::{find_divergence, Observer, Outcome, Span, Stats, Status};
-use crate::system::OdeSystem;
+use crate::system::{OdeSystem, TimeTerms};
 
 /// Steps between two stop requests ([`Observer::cancelled`]) besides the
 /// ~100 progress reports of a run, so that a long run (hours of simulated
@@ -68,20 +68,61 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
     span: &Span,
     observer: &mut dyn Observer,
 ) -> Outcome {
+    // The spur pairs (two states, two or no switching functions) run on
+    // stack arrays whose length the compiler knows: the element loops unroll
+    // and lose their bounds checks; every other size on vectors. The same
+    // arithmetic in the same order either way.
+    match (system.dimension(), system.switching_count()) {
+        (2, 2) => run_fixed::<S, [f64; 2], [f64; 2]>(system, scheme, h, x0, span, observer),
+        (2, 0) => run_fixed::<S, [f64; 2], [f64; 0]>(system, scheme, h, x0, span, observer),
+        _ => run_fixed::<S, Vec<f64>, Vec<f64>>(system, scheme, h, x0, span, observer),
+    }
+}
+
+/// A work buffer of `f64`: a vector, or an array of a length known at compile time.
+trait Buf: AsRef<[f64]> + AsMut<[f64]> {
+    /// `n` zeros (`n == N` for an array).
+    fn zeros(n: usize) -> Self;
+}
+
+impl<const N: usize> Buf for [f64; N] {
+    #[inline]
+    fn zeros(n: usize) -> Self {
+        debug_assert_eq!(n, N);
+        [0.0; N]
+    }
+}
+
+impl Buf for Vec<f64> {
+    #[inline]
+    fn zeros(n: usize) -> Self {
+        vec![0.0; n]
+    }
+}
+
+fn run_fixed<S: OdeSystem + ?Sized, V: Buf, G: Buf>(
+    system: &S,
+    scheme: Scheme,
+    h: f64,
+    x0: &[f64],
+    span: &Span,
+    observer: &mut dyn Observer,
+) -> Outcome {
     let n = system.dimension();
     let n_out = system.output_names().len();
     let n_g = system.switching_count();
-    let mut x = x0.to_vec();
-    let mut f = vec![0.0; n];
-    let mut x_new = vec![0.0; n];
-    let mut f_new = vec![0.0; n];
-    let mut k2 = vec![0.0; n];
-    let mut k3 = vec![0.0; n];
-    let mut k4 = vec![0.0; n];
-    let mut tmp = vec![0.0; n];
+    let mut x = V::zeros(n);
+    x.as_mut().copy_from_slice(x0);
+    let mut f = V::zeros(n);
+    let mut x_new = V::zeros(n);
+    let mut f_new = V::zeros(n);
+    let mut k2 = V::zeros(n);
+    let mut k3 = V::zeros(n);
+    let mut k4 = V::zeros(n);
+    let mut tmp = V::zeros(n);
     let mut out = vec![0.0; n_out];
-    let mut g_old = vec![0.0; n_g];
-    let mut g_new = vec![0.0; n_g];
+    let mut g_old = G::zeros(n_g);
+    let mut g_new = G::zeros(n_g);
     // Event location on the Hermite interpolant, only for observers that ask.
     let locate = n_g > 0 && observer.wants_events();
     let mut g_tmp = vec![0.0; if locate { n_g } else { 0 }];
@@ -94,14 +135,14 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
     let n_samples = span.sample_count();
 
     let mut t = span.t0;
-    system.rhs(t, &x, &mut f);
+    system.rhs(t, x.as_ref(), f.as_mut());
     stats.rhs_evaluations += 1;
-    system.outputs(t, &x, &f, &mut out);
+    system.outputs(t, x.as_ref(), f.as_ref(), &mut out);
     observer.observe(t, &out);
     stats.samples += 1;
     let mut next_sample = 1;
     if n_g > 0 {
-        system.switching_functions(t, &x, &mut g_old);
+        system.switching_functions(t, x.as_ref(), g_old.as_mut());
     }
 
     let total = ((span.t_end - span.t0) / h - 1e-9).ceil().max(1.0) as u64;
@@ -124,30 +165,41 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
             span.t0 + (k + 1) as f64 * h
         };
         let hh = t_next - t;
+        let end_terms: TimeTerms = system.time_terms(t_next);
         match scheme {
             Scheme::Euler => {
-                for ((xn, xi), fi) in x_new.iter_mut().zip(&x).zip(&f) {
+                for ((xn, xi), fi) in x_new.as_mut().iter_mut().zip(x.as_ref()).zip(f.as_ref()) {
                     *xn = xi + hh * fi;
                 }
             }
             Scheme::Rk4 => {
+                // Two stage times per step, each state's time terms computed
+                // once: k2 and k3 share t + h/2, k4 and the next f share t + h.
                 let half = 0.5 * hh;
-                for ((ti, xi), fi) in tmp.iter_mut().zip(&x).zip(&f) {
+                let t_half = t + half;
+                let terms_half = system.time_terms(t_half);
+                for ((ti, xi), fi) in tmp.as_mut().iter_mut().zip(x.as_ref()).zip(f.as_ref()) {
                     *ti = xi + half * fi;
                 }
-                system.rhs(t + half, &tmp, &mut k2);
-                for ((ti, xi), ki) in tmp.iter_mut().zip(&x).zip(&k2) {
+                system.rhs_with(t_half, &terms_half, tmp.as_ref(), k2.as_mut());
+                for ((ti, xi), ki) in tmp.as_mut().iter_mut().zip(x.as_ref()).zip(k2.as_ref()) {
                     *ti = xi + half * ki;
                 }
-                system.rhs(t + half, &tmp, &mut k3);
-                for ((ti, xi), ki) in tmp.iter_mut().zip(&x).zip(&k3) {
+                system.rhs_with(t_half, &terms_half, tmp.as_ref(), k3.as_mut());
+                for ((ti, xi), ki) in tmp.as_mut().iter_mut().zip(x.as_ref()).zip(k3.as_ref()) {
                     *ti = xi + hh * ki;
                 }
-                system.rhs(t_next, &tmp, &mut k4);
+                system.rhs_with(t_next, &end_terms, tmp.as_ref(), k4.as_mut());
                 stats.rhs_evaluations += 3;
                 let sixth = hh / 6.0;
-                for (((((xn, xi), fi), a), b), c) in
-                    x_new.iter_mut().zip(&x).zip(&f).zip(&k2).zip(&k3).zip(&k4)
+                for (((((xn, xi), fi), a), b), c) in x_new
+                    .as_mut()
+                    .iter_mut()
+                    .zip(x.as_ref())
+                    .zip(f.as_ref())
+                    .zip(k2.as_ref())
+                    .zip(k3.as_ref())
+                    .zip(k4.as_ref())
                 {
                     *xn = xi + sixth * (fi + 2.0 * (a + b) + c);
                 }
@@ -159,7 +211,7 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         until_check -= 1;
         if until_check == 0 || k + 1 == total {
             until_check = DIVERGENCE_CHECK_EVERY;
-            if let Some((i, value)) = find_divergence(&x_new, span.divergence_limit) {
+            if let Some((i, value)) = find_divergence(x_new.as_ref(), span.divergence_limit) {
                 status = Status::Diverged {
                     t: t_next,
                     coordinate: system.state_name(i),
@@ -168,24 +220,24 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
                 break;
             }
         }
-        system.rhs(t_next, &x_new, &mut f_new);
+        system.rhs_with(t_next, &end_terms, x_new.as_ref(), f_new.as_mut());
         stats.rhs_evaluations += 1;
         stats.steps += 1;
         if n_g > 0 {
-            system.switching_functions(t_next, &x_new, &mut g_new);
+            system.switching_functions(t_next, x_new.as_ref(), g_new.as_mut());
         }
         if locate {
             located.clear();
             for gi in 0..n_g {
-                if crossed(g_old[gi], g_new[gi]) {
+                if crossed(g_old.as_ref()[gi], g_new.as_ref()[gi]) {
                     let theta = locate_on_hermite(
                         system,
                         t,
                         hh,
-                        [&x, &f, &x_new, &f_new],
+                        [x.as_ref(), f.as_ref(), x_new.as_ref(), f_new.as_ref()],
                         gi,
-                        g_old[gi],
-                        g_new[gi],
+                        g_old.as_ref()[gi],
+                        g_new.as_ref()[gi],
                         &mut x_event,
                         &mut g_tmp,
                     );
@@ -207,17 +259,33 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
             let theta = (ts - t) / hh;
             while next_event < located.len() && located[next_event].0 <= theta {
                 let (th, gi) = located[next_event];
-                hermite(th, hh, &x, &f, &x_new, &f_new, &mut x_event);
+                hermite(
+                    th,
+                    hh,
+                    x.as_ref(),
+                    f.as_ref(),
+                    x_new.as_ref(),
+                    f_new.as_ref(),
+                    &mut x_event,
+                );
                 observer.event(t + th * hh, gi, &x_event);
                 next_event += 1;
             }
             if theta >= 1.0 - 1e-9 {
-                system.outputs(ts, &x_new, &f_new, &mut out);
+                system.outputs(ts, x_new.as_ref(), f_new.as_ref(), &mut out);
             } else {
-                hermite(theta, hh, &x, &f, &x_new, &f_new, &mut tmp);
-                system.rhs(ts, &tmp, &mut k2);
+                hermite(
+                    theta,
+                    hh,
+                    x.as_ref(),
+                    f.as_ref(),
+                    x_new.as_ref(),
+                    f_new.as_ref(),
+                    tmp.as_mut(),
+                );
+                system.rhs(ts, tmp.as_ref(), k2.as_mut());
                 stats.rhs_evaluations += 1;
-                system.outputs(ts, &tmp, &k2, &mut out);
+                system.outputs(ts, tmp.as_ref(), k2.as_ref(), &mut out);
             }
             observer.observe(ts, &out);
             stats.samples += 1;
@@ -226,12 +294,20 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         }
         while next_event < located.len() {
             let (th, gi) = located[next_event];
-            hermite(th, hh, &x, &f, &x_new, &f_new, &mut x_event);
+            hermite(
+                th,
+                hh,
+                x.as_ref(),
+                f.as_ref(),
+                x_new.as_ref(),
+                f_new.as_ref(),
+                &mut x_event,
+            );
             observer.event(t + th * hh, gi, &x_event);
             next_event += 1;
         }
         if n_g > 0 {
-            count_sign_changes(&g_old, &g_new, &mut stats.events);
+            count_sign_changes(g_old.as_ref(), g_new.as_ref(), &mut stats.events);
             std::mem::swap(&mut g_old, &mut g_new);
         }
         std::mem::swap(&mut x, &mut x_new);
@@ -252,7 +328,7 @@ pub(crate) fn integrate_fixed<S: OdeSystem + ?Sized>(
         status,
         stats,
         t,
-        state: x,
+        state: x.as_ref().to_vec(),
     }
 }
 

@@ -318,6 +318,13 @@ pub struct Stats {
     pub steps: u64,
     /// Rejected steps (adaptive methods).
     pub rejected_steps: u64,
+    /// Of [`rejected_steps`](Self::rejected_steps), the trials rejected
+    /// because they straddled a switching surface (Dormand–Prince with event
+    /// location): the steps the events cost. Each such trial is retried once
+    /// with the step that ends at the surface (located on the trial's dense
+    /// output), and each located event costs one more right-hand side at the
+    /// restart (in [`rhs_evaluations`](Self::rhs_evaluations)).
+    pub event_rejected_steps: u64,
     /// Right-hand-side (or force) evaluations, including those for samples.
     pub rhs_evaluations: u64,
     /// Sign changes of each switching function (located ones for

@@ -25,6 +25,16 @@ mod structural;
 pub use crate::linalg::{Cholesky, DenseMatrix, LuWorkspace};
 pub use structural::{FirstOrder, Linearisation, StructuralSystem};
 
+/// Time terms of a right-hand side: the part of `f(t, x)` that depends on
+/// `t` alone (a mesh phase's sine and cosine, a fluctuating load), computed
+/// once per time by [`OdeSystem::time_terms`] and shared by every state
+/// evaluated at that time through [`OdeSystem::rhs_with`]. RK4 evaluates two
+/// states at each of its stage times (`k2`, `k3` at `t + h/2`; `k4` and the
+/// next step's `f` at `t + h`), so a model whose time terms are its
+/// trigonometry pays for half of it. Four numbers, no allocation; what they
+/// mean is the model's business.
+pub type TimeTerms = [f64; 4];
+
 /// A first-order system `dx/dt = f(t, x)`.
 pub trait OdeSystem: Send + Sync {
     /// Number of state variables.
@@ -33,6 +43,19 @@ pub trait OdeSystem: Send + Sync {
     /// Writes `f(t, x)` into `dxdt` (length [`dimension`](Self::dimension)).
     /// Must not allocate.
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]);
+
+    /// The [`TimeTerms`] of `f` at `t` (default: none, zeros).
+    #[inline]
+    fn time_terms(&self, _t: f64) -> TimeTerms {
+        [0.0; 4]
+    }
+
+    /// `f(t, x)` with the time terms `terms = time_terms(t)` precomputed:
+    /// bit for bit equal to [`rhs`](Self::rhs) (default: calls it).
+    #[inline]
+    fn rhs_with(&self, t: f64, _terms: &TimeTerms, x: &[f64], dxdt: &mut [f64]) {
+        self.rhs(t, x, dxdt)
+    }
 
     /// Name of state `i`, used in divergence messages and CSV headers.
     fn state_name(&self, i: usize) -> String {
@@ -63,8 +86,17 @@ impl<T: OdeSystem + ?Sized> OdeSystem for &T {
     fn dimension(&self) -> usize {
         (**self).dimension()
     }
+    #[inline]
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         (**self).rhs(t, x, dxdt)
+    }
+    #[inline]
+    fn time_terms(&self, t: f64) -> TimeTerms {
+        (**self).time_terms(t)
+    }
+    #[inline]
+    fn rhs_with(&self, t: f64, terms: &TimeTerms, x: &[f64], dxdt: &mut [f64]) {
+        (**self).rhs_with(t, terms, x, dxdt)
     }
     fn state_name(&self, i: usize) -> String {
         (**self).state_name(i)

@@ -1,5 +1,5 @@
 //! The structural form `M q'' = F(t, q, q')` and its first-order wrapper.
-use super::{Cholesky, DenseMatrix, OdeSystem};
+use super::{Cholesky, DenseMatrix, OdeSystem, TimeTerms};
 use crate::Result;
 
 /// The matrices of the linearised structural model
@@ -33,6 +33,20 @@ pub trait StructuralSystem: Send + Sync {
 
     /// Writes the generalised force `F(t, q, v)` into `force`; allocates nothing.
     fn force(&self, t: f64, q: &[f64], v: &[f64], force: &mut [f64]);
+
+    /// The [`TimeTerms`] of `F` at `t` (default: none, zeros); see
+    /// [`OdeSystem::time_terms`].
+    #[inline]
+    fn time_terms(&self, _t: f64) -> TimeTerms {
+        [0.0; 4]
+    }
+
+    /// `F(t, q, v)` with `terms = time_terms(t)` precomputed: bit for bit
+    /// equal to [`force`](Self::force) (default: calls it).
+    #[inline]
+    fn force_with(&self, t: f64, _terms: &TimeTerms, q: &[f64], v: &[f64], force: &mut [f64]) {
+        self.force(t, q, v, force)
+    }
 
     /// The linearised matrices. The default differentiates `force` by central
     /// differences about `q = v = 0` at `t = 0`; models with time-varying
@@ -125,6 +139,14 @@ impl<T: StructuralSystem + ?Sized> StructuralSystem for &T {
     fn force(&self, t: f64, q: &[f64], v: &[f64], force: &mut [f64]) {
         (**self).force(t, q, v, force)
     }
+    #[inline]
+    fn time_terms(&self, t: f64) -> TimeTerms {
+        (**self).time_terms(t)
+    }
+    #[inline]
+    fn force_with(&self, t: f64, terms: &TimeTerms, q: &[f64], v: &[f64], force: &mut [f64]) {
+        (**self).force_with(t, terms, q, v, force)
+    }
     fn linearise(&self) -> Linearisation {
         (**self).linearise()
     }
@@ -192,6 +214,16 @@ impl<S: StructuralSystem> FirstOrder<S> {
         Ok(FirstOrder { system, n, inverse })
     }
 
+    /// `dv ← M⁻¹ dv`: entry by entry for a diagonal `M`, by the Cholesky
+    /// factor otherwise.
+    #[inline]
+    fn apply_inverse(&self, dv: &mut [f64]) {
+        match &self.inverse {
+            MassInverse::Diagonal(inv) => dv.iter_mut().zip(inv).for_each(|(a, m)| *a *= m),
+            MassInverse::Dense(ch) => ch.solve_in_place(dv),
+        }
+    }
+
     /// Initial state `[q0, v0]`.
     pub fn state(&self, q0: &[f64], v0: &[f64]) -> Vec<f64> {
         let mut x = q0.to_vec();
@@ -205,16 +237,29 @@ impl<S: StructuralSystem> OdeSystem for FirstOrder<S> {
         2 * self.n
     }
 
+    #[inline]
     fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         let n = self.n;
         let (q, v) = x.split_at(n);
         let (dq, dv) = dxdt.split_at_mut(n);
         dq.copy_from_slice(v);
         self.system.force(t, q, v, dv);
-        match &self.inverse {
-            MassInverse::Diagonal(inv) => dv.iter_mut().zip(inv).for_each(|(a, m)| *a *= m),
-            MassInverse::Dense(ch) => ch.solve_in_place(dv),
-        }
+        self.apply_inverse(dv);
+    }
+
+    #[inline]
+    fn time_terms(&self, t: f64) -> TimeTerms {
+        self.system.time_terms(t)
+    }
+
+    #[inline]
+    fn rhs_with(&self, t: f64, terms: &TimeTerms, x: &[f64], dxdt: &mut [f64]) {
+        let n = self.n;
+        let (q, v) = x.split_at(n);
+        let (dq, dv) = dxdt.split_at_mut(n);
+        dq.copy_from_slice(v);
+        self.system.force_with(t, terms, q, v, dv);
+        self.apply_inverse(dv);
     }
 
     fn state_name(&self, i: usize) -> String {

@@ -152,6 +152,15 @@ impl SpurPair {
     /// the right-hand side at the cost of one trigonometric call.
     #[inline]
     pub fn force_at(&self, t: f64, q: f64, v: f64) -> f64 {
+        self.force_with_terms(&self.force_terms(t), q, v)
+    }
+
+    /// The time terms of [`force_at`](Self::force_at) at `t`: the external
+    /// load `F_m + F_a cos(Ω_T t) − m_e ë(t)` [N] and the stiffness `k(ψ)`
+    /// [N/m], from one `sin_cos` of `ψ = ω_m t` (the layout of
+    /// [`crate::system::TimeTerms`] for this model: `[load, k, 0, 0]`).
+    #[inline]
+    pub fn force_terms(&self, t: f64) -> crate::system::TimeTerms {
         let psi = self.mesh_frequency * t;
         let (s, c) = crate::element::sin_cos(psi);
         let k = self.stiffness.at_phase_cos(psi, c);
@@ -163,9 +172,16 @@ impl SpurPair {
         } else {
             0.0
         };
-        self.mean_force + fluctuating
-            - self.equivalent_mass * error_acceleration
-            - (k * self.backlash.deflection(q) + self.switching.force(self.damping, q, v))
+        let load = self.mean_force + fluctuating - self.equivalent_mass * error_acceleration;
+        [load, k, 0.0, 0.0]
+    }
+
+    /// [`force_at`](Self::force_at) from its time terms
+    /// ([`force_terms`](Self::force_terms)): `load − (k g(q) + f_c c q')` [N].
+    #[inline]
+    pub fn force_with_terms(&self, terms: &crate::system::TimeTerms, q: f64, v: f64) -> f64 {
+        let [load, k, _, _] = *terms;
+        load - (k * self.backlash.deflection(q) + self.switching.force(self.damping, q, v))
     }
 
     /// The equivalent dimensionless model.
@@ -213,6 +229,21 @@ impl StructuralSystem for SpurPair {
     #[inline]
     fn force(&self, t: f64, q: &[f64], v: &[f64], force: &mut [f64]) {
         force[0] = self.force_at(t, q[0], v[0]);
+    }
+    #[inline]
+    fn time_terms(&self, t: f64) -> crate::system::TimeTerms {
+        self.force_terms(t)
+    }
+    #[inline]
+    fn force_with(
+        &self,
+        _t: f64,
+        terms: &crate::system::TimeTerms,
+        q: &[f64],
+        v: &[f64],
+        force: &mut [f64],
+    ) {
+        force[0] = self.force_with_terms(terms, q[0], v[0]);
     }
     fn tangent(
         &self,
@@ -307,12 +338,13 @@ impl crate::system::OdeSystem for SpurPairDimensionless {
     /// fluctuating load's cosine only when `F̄_a ≠ 0`.
     #[inline]
     fn rhs(&self, tau: f64, x: &[f64], d: &mut [f64]) {
+        self.rhs_with(tau, &self.time_terms(tau), x, d)
+    }
+    /// `[F̄_m + F̄_a cos(Ω_T/ω_n τ) + ē Ω² sin(Ω τ + φ_e), k(Ω τ)/k_m, 0, 0]`:
+    /// everything in `f` that depends on `τ` alone, from one `sin_cos`.
+    #[inline]
+    fn time_terms(&self, tau: f64) -> crate::system::TimeTerms {
         let w = self.frequency_ratio;
-        let damp = if !self.switching_damping || x[0].abs() >= self.backlash.half_clearance {
-            1.0
-        } else {
-            0.0
-        };
         let psi = w * tau;
         let (s, c) = crate::element::sin_cos(psi);
         let (sin_phi, cos_phi) = if self.error_phase == 0.0 {
@@ -325,13 +357,25 @@ impl crate::system::OdeSystem for SpurPairDimensionless {
         } else {
             0.0
         };
-        d[0] = x[1];
-        d[1] = self.mean_force
+        let load = self.mean_force
             + fluctuating
-            + self.error_amplitude * w * w * (s * cos_phi + c * sin_phi)
-            - 2.0 * self.damping_ratio * damp * x[1]
-            - self.stiffness.at_phase_cos(psi, c) / self.mean_stiffness
-                * self.backlash.deflection(x[0]);
+            + self.error_amplitude * w * w * (s * cos_phi + c * sin_phi);
+        let stiffness = self.stiffness.at_phase_cos(psi, c) / self.mean_stiffness;
+        [load, stiffness, 0.0, 0.0]
+    }
+    /// `x̄'' = load − 2ζ f_c x̄' − k̄ ḡ(x̄)` from the time terms.
+    #[inline]
+    fn rhs_with(&self, _tau: f64, terms: &crate::system::TimeTerms, x: &[f64], d: &mut [f64]) {
+        let [load, stiffness, _, _] = *terms;
+        let (x0, x1) = (x[0], x[1]);
+        let damp = if !self.switching_damping || x0.abs() >= self.backlash.half_clearance {
+            1.0
+        } else {
+            0.0
+        };
+        d[0] = x1;
+        d[1] =
+            load - 2.0 * self.damping_ratio * damp * x1 - stiffness * self.backlash.deflection(x0);
     }
     fn state_name(&self, i: usize) -> String {
         ["x", "dx"][i].into()
@@ -343,6 +387,7 @@ impl crate::system::OdeSystem for SpurPairDimensionless {
             0
         }
     }
+    #[inline]
     fn switching_functions(&self, _t: f64, x: &[f64], g: &mut [f64]) {
         g.copy_from_slice(&self.backlash.switching(x[0]));
     }
