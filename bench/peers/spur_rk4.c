@@ -34,16 +34,19 @@ int main(int argc, char **argv) {
     double h = 2.0 * M_PI / W / 64.0, t = 0.0;
     struct timespec a, z;
     clock_gettime(CLOCK_MONOTONIC, &a);
+    /* The step times as geardyn computes them: t_{k+1} = (k+1) h, the step
+     * t_{k+1} - t_k (equal to h up to round-off), stages at t_k + hh/2. */
     for (long k = 0; k < steps; k++) {
+        double t_next = (k + 1) * h, hh = t_next - t, half = 0.5 * hh;
         rhs(t, x, k1);
-        for (int i = 0; i < 2; i++) tmp[i] = x[i] + 0.5 * h * k1[i];
-        rhs(t + 0.5 * h, tmp, k2);
-        for (int i = 0; i < 2; i++) tmp[i] = x[i] + 0.5 * h * k2[i];
-        rhs(t + 0.5 * h, tmp, k3);
-        for (int i = 0; i < 2; i++) tmp[i] = x[i] + h * k3[i];
-        rhs(t + h, tmp, k4);
-        for (int i = 0; i < 2; i++) x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        t = (k + 1) * h;
+        for (int i = 0; i < 2; i++) tmp[i] = x[i] + half * k1[i];
+        rhs(t + half, tmp, k2);
+        for (int i = 0; i < 2; i++) tmp[i] = x[i] + half * k2[i];
+        rhs(t + half, tmp, k3);
+        for (int i = 0; i < 2; i++) tmp[i] = x[i] + hh * k3[i];
+        rhs(t_next, tmp, k4);
+        for (int i = 0; i < 2; i++) x[i] += hh / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        t = t_next;
     }
     clock_gettime(CLOCK_MONOTONIC, &z);
     double secs = (z.tv_sec - a.tv_sec) + 1e-9 * (z.tv_nsec - a.tv_nsec);

@@ -5,7 +5,7 @@
 //! the same right-hand side beside it and compares counts, wall times and the
 //! final state.
 //!
-//! `cargo run --release --example peer_dp5 -- [periods] [rtol] [--params]`
+//! `cargo run --release --example peer_dp5 -- [periods] [rtol] [--w W] [--params]`
 //!
 //! Prints one JSON document: the dimensionless parameters the peers read
 //! (`zeta kappa W Fm e b x0`, harmonic stiffness, no switching damping, no
@@ -18,7 +18,15 @@ use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let model = SpurPair::new(SpurPairParams::example())?.dimensionless();
+    let mut model = SpurPair::new(SpurPairParams::example())?.dimensionless();
+    // `--w W`: the frequency ratio Ω (default 0.9, near the primary resonance
+    // of the softening dead zone, where the pair loses contact every mesh
+    // period and the events matter; the example pair runs at 0.603).
+    let w_at = args.iter().position(|a| a == "--w");
+    model.frequency_ratio = match w_at {
+        Some(i) => args.get(i + 1).and_then(|a| a.parse().ok()).ok_or("--w needs a number")?,
+        None => 0.9,
+    };
     let (lo, hi) = model.stiffness.range();
     let kappa = 0.5 * (hi - lo) / model.mean_stiffness;
     let x0 = [model.mean_force + model.backlash.half_clearance, 0.0];
@@ -36,7 +44,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{params}");
         return Ok(());
     }
-    let positional: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    let positional: Vec<&String> = args
+        .iter()
+        .enumerate()
+        .filter(|(i, a)| !a.starts_with("--") && w_at.is_none_or(|w| *i != w + 1))
+        .map(|(_, a)| a)
+        .collect();
     let periods: f64 = positional
         .first()
         .and_then(|a| a.parse().ok())

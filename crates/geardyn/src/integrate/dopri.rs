@@ -362,8 +362,11 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
                     if h_regime.is_none() {
                         h_regime = Some(h);
                     }
-                    // At least a resolvable step.
-                    h = (best * h).max(16.0 * f64::EPSILON * t.abs().max(h));
+                    // A surface at the very start of the trial (a restart on
+                    // it, or a trial so long that its interpolant is no
+                    // guide) gets the blind shrink instead: the retries must
+                    // not walk the step down to nothing.
+                    h = if best >= 1e-3 { best * h } else { shrunk };
                     continue;
                 }
             }

@@ -159,7 +159,7 @@ impl SpurPair {
     /// load `F_m + F_a cos(Ω_T t) − m_e ë(t)` [N] and the stiffness `k(ψ)`
     /// [N/m], from one `sin_cos` of `ψ = ω_m t` (the layout of
     /// [`crate::system::TimeTerms`] for this model: `[load, k, 0, 0]`).
-    #[inline]
+    #[inline(always)]
     pub fn force_terms(&self, t: f64) -> crate::system::TimeTerms {
         let psi = self.mesh_frequency * t;
         let (s, c) = crate::element::sin_cos(psi);
@@ -342,7 +342,7 @@ impl crate::system::OdeSystem for SpurPairDimensionless {
     }
     /// `[F̄_m + F̄_a cos(Ω_T/ω_n τ) + ē Ω² sin(Ω τ + φ_e), k(Ω τ)/k_m, 0, 0]`:
     /// everything in `f` that depends on `τ` alone, from one `sin_cos`.
-    #[inline]
+    #[inline(always)]
     fn time_terms(&self, tau: f64) -> crate::system::TimeTerms {
         let w = self.frequency_ratio;
         let psi = w * tau;
