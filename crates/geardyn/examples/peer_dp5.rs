@@ -24,7 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // period and the events matter; the example pair runs at 0.603).
     let w_at = args.iter().position(|a| a == "--w");
     model.frequency_ratio = match w_at {
-        Some(i) => args.get(i + 1).and_then(|a| a.parse().ok()).ok_or("--w needs a number")?,
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|a| a.parse().ok())
+            .ok_or("--w needs a number")?,
         None => 0.9,
     };
     let (lo, hi) = model.stiffness.range();

@@ -455,3 +455,139 @@ fn dense_output_matches_closed_form_between_steps() {
     }
     assert!(worst < 1e-9, "worst dense-output error {worst}");
 }
+
+/// The example spur pair, dimensionless, at Ω = 0.9 (near the primary
+/// resonance of the softening dead zone: the mesh separates and recontacts
+/// every mesh period, two located switches per period), from the static
+/// deflection in contact, over `periods` mesh periods: `(model, x0, t_end)`.
+fn impacting_pair(
+    periods: f64,
+) -> (
+    crate::model::spur_pair::SpurPairDimensionless,
+    [f64; 2],
+    f64,
+) {
+    use crate::model::spur_pair::{SpurPair, SpurPairParams};
+    let mut model = SpurPair::new(SpurPairParams::example())
+        .unwrap()
+        .dimensionless();
+    model.frequency_ratio = 0.9;
+    let x0 = [model.mean_force + model.backlash.half_clearance, 0.0];
+    let t_end = periods * std::f64::consts::TAU / model.frequency_ratio;
+    (model, x0, t_end)
+}
+
+fn final_state(model: &dyn OdeSystem, method: &Method, x0: &[f64], t_end: f64) -> Outcome {
+    let out = integrate(
+        model,
+        method,
+        x0,
+        &Span::new(0.0, t_end, t_end),
+        &mut Discard,
+    )
+    .unwrap();
+    assert!(out.status.is_completed(), "{}", out.status);
+    out
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn dormand_prince_with_events_needs_5x_fewer_rhs_than_rk4_at_equal_accuracy_on_the_backlash_pair() {
+    // Issue 16 item 3. Reference: DP5 at rtol = atol = 1e-12, confirmed by
+    // fixed-step RK4 at 2^14 steps per mesh period (two independent methods
+    // agreeing to 1e-8 over the run). DP5 at rtol = atol = 1e-8 sets the
+    // accuracy; RK4's step halves from 64 steps per period until its final
+    // state is at least as close to the reference; then the RHS counts
+    // (every evaluation, samples and event restarts included) are compared.
+    let (model, x0, t_end) = impacting_pair(20.0);
+    let period = std::f64::consts::TAU / model.frequency_ratio;
+    let dp = |tol: f64| {
+        Method::DormandPrince(DormandPrince {
+            rtol: tol,
+            atol: tol,
+            max_step: period / 4.0,
+            ..DormandPrince::default()
+        })
+    };
+    let reference = final_state(&model, &dp(1e-12), &x0, t_end);
+    assert!(
+        reference.stats.total_events() >= 2 * 20,
+        "{:?}",
+        reference.stats
+    );
+    let fine = final_state(
+        &model,
+        &Method::Rk4 {
+            step: period / 16384.0,
+        },
+        &x0,
+        t_end,
+    );
+    let check = distance(&fine.state, &reference.state);
+    assert!(check < 1e-8, "reference and fine RK4 differ by {check:e}");
+    let adaptive = final_state(&model, &dp(1e-8), &x0, t_end);
+    let target = distance(&adaptive.state, &reference.state);
+    assert!(target < 1e-5, "DP5 error {target:e}");
+    let mut per_period = 64.0;
+    let rk4 = loop {
+        let out = final_state(
+            &model,
+            &Method::Rk4 {
+                step: period / per_period,
+            },
+            &x0,
+            t_end,
+        );
+        if distance(&out.state, &reference.state) <= target {
+            break out;
+        }
+        per_period *= 2.0;
+        assert!(
+            per_period <= 16384.0,
+            "RK4 never reached DP5's accuracy {target:e}"
+        );
+    };
+    let ratio = rk4.stats.rhs_evaluations as f64 / adaptive.stats.rhs_evaluations as f64;
+    eprintln!(
+        "backlash pair, 20 periods: DP5 rtol 1e-8 error {target:.2e} with {} RHS ({} steps, {} rejected, {} at events, {} events); \
+         RK4 at {per_period} steps/period {} RHS: ratio {ratio:.1}",
+        adaptive.stats.rhs_evaluations,
+        adaptive.stats.steps,
+        adaptive.stats.rejected_steps,
+        adaptive.stats.event_rejected_steps,
+        adaptive.stats.total_events(),
+        rk4.stats.rhs_evaluations
+    );
+    assert!(ratio >= 5.0, "RK4/DP5 RHS ratio {ratio:.2}");
+}
+
+#[test]
+fn an_event_costs_at_most_one_rejected_step_on_the_backlash_pair() {
+    // The straddling trial is retried once with the step that ends at the
+    // surface, so the rejections that events cause stay at about one per
+    // located event (the blind shrink of a plain controller needs several).
+    let (model, x0, t_end) = impacting_pair(100.0);
+    let period = std::f64::consts::TAU / model.frequency_ratio;
+    let m = Method::DormandPrince(DormandPrince {
+        rtol: 1e-8,
+        atol: 1e-8,
+        max_step: period / 4.0,
+        ..DormandPrince::default()
+    });
+    let out = final_state(&model, &m, &x0, t_end);
+    let s = &out.stats;
+    assert!(s.total_events() >= 2 * 100, "{s:?}");
+    assert!(s.event_rejected_steps <= s.rejected_steps);
+    assert!(
+        (s.event_rejected_steps as f64) <= 1.1 * s.total_events() as f64,
+        "{} event rejections for {} events",
+        s.event_rejected_steps,
+        s.total_events()
+    );
+}

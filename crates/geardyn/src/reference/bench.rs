@@ -63,6 +63,56 @@ pub fn core_cases(scale: f64) -> Vec<BenchCase> {
         let sys = FirstOrder::new(model).expect("diagonal mass");
         rk4_steps(&sys, &[q0, 0.0], 1e-7, steps)
     }));
+    // The C peer's case (bench/peers/spur_rk4.c): the dimensionless pair,
+    // 64 steps per mesh period, static dispatch (two sin_cos per step).
+    let steps_peer = n_steps(2e6);
+    out.push(case(
+        "RK4 dimensionless spur pair (the C peer's case, 64 steps/period)",
+        "steps/s",
+        move || {
+            let model = SpurPair::new(SpurPairParams::example())
+                .expect("example parameters are valid")
+                .dimensionless();
+            let x0 = [model.mean_force + model.backlash.half_clearance, 0.0];
+            let h = std::f64::consts::TAU / model.frequency_ratio / 64.0;
+            let t = h * steps_peer as f64;
+            integrate(
+                &model,
+                &Method::Rk4 { step: h },
+                &x0,
+                &Span::new(0.0, t, t),
+                &mut Discard,
+            )
+            .map(|o| o.stats.steps)
+            .unwrap_or(0)
+        },
+    ));
+    // The scipy peer's case (bench/peers/spur_scipy.py): DP5 with the contact
+    // events at rtol = atol = 1e-8 on the pair at Ω = 0.9, which separates
+    // and recontacts every mesh period.
+    let periods = (200.0 * scale).max(2.0);
+    out.push(case(
+        format!("DP5 + events, impacting dimensionless spur pair (Ω = 0.9, rtol 1e-8, {periods} periods)"),
+        "steps/s",
+        move || {
+            let mut model = SpurPair::new(SpurPairParams::example())
+                .expect("example parameters are valid")
+                .dimensionless();
+            model.frequency_ratio = 0.9;
+            let x0 = [model.mean_force + model.backlash.half_clearance, 0.0];
+            let period = std::f64::consts::TAU / model.frequency_ratio;
+            let t = periods * period;
+            let m = Method::DormandPrince(crate::integrate::DormandPrince {
+                rtol: 1e-8,
+                atol: 1e-8,
+                max_step: period / 4.0,
+                ..Default::default()
+            });
+            integrate(&model, &m, &x0, &Span::new(0.0, t, t), &mut Discard)
+                .map(|o| o.stats.steps)
+                .unwrap_or(0)
+        },
+    ));
     for n in [10usize, 100, 1000] {
         let steps = n_steps((2e7 / n as f64).max(2000.0));
         out.push(case(
