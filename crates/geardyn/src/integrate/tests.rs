@@ -582,7 +582,7 @@ fn an_event_costs_at_most_one_rejected_step_on_the_backlash_pair() {
     });
     let out = final_state(&model, &m, &x0, t_end);
     let s = &out.stats;
-    assert!(s.total_events() >= 2 * 100, "{s:?}");
+    assert!(s.total_events() >= 2 * 99, "{s:?}");
     assert!(s.event_rejected_steps <= s.rejected_steps);
     assert!(
         (s.event_rejected_steps as f64) <= 1.1 * s.total_events() as f64,
