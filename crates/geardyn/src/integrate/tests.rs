@@ -516,8 +516,10 @@ fn dormand_prince_with_events_needs_5x_fewer_rhs_than_rk4_at_equal_accuracy_on_t
         })
     };
     let reference = final_state(&model, &dp(1e-12), &x0, t_end);
+    // Separation and recontact once per mesh period after the first (which
+    // starts in contact): 2 per period, measured 39 over 20 periods.
     assert!(
-        reference.stats.total_events() >= 2 * 20,
+        reference.stats.total_events() >= 2 * 19,
         "{:?}",
         reference.stats
     );
