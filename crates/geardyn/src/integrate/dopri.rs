@@ -263,6 +263,10 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
     // The step size of the smooth dynamics before a trial straddled a
     // switching surface: where the integration restarts after the event.
     let mut h_regime: Option<f64> = None;
+    // One event-aimed retry per step: a retry that is rejected again falls
+    // back to the blind shrink (repeated retries could creep the step down
+    // by the interpolant's misplacement of the surface, a step at a time).
+    let mut event_retried = false;
 
     while t < span.t_end {
         if attempts >= s.max_steps {
@@ -337,7 +341,7 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
             // not on the smooth dynamics: retry with the step that ends just
             // past the surface as the trial's dense output places it, instead
             // of shrinking blindly (one retry instead of several).
-            if locate {
+            if locate && !event_retried {
                 system.switching_functions(t_new, &w.y_new, &mut w.g_new);
                 if w.g_old.iter().zip(&w.g_new).any(|(a, b)| crossed(*a, *b)) {
                     stats.event_rejected_steps += 1;
@@ -367,6 +371,7 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
                     // guide) gets the blind shrink instead: the retries must
                     // not walk the step down to nothing.
                     h = if best >= 1e-3 { best * h } else { shrunk };
+                    event_retried = true;
                     continue;
                 }
             }
@@ -427,6 +432,7 @@ pub(crate) fn integrate_dopri<S: OdeSystem + ?Sized>(
             next_sample += 1;
         }
         stats.steps += 1;
+        event_retried = false;
         let mut event_here = false;
         if let Some(gi) = event_index.filter(|_| theta_end < 1.0) {
             event_here = true;

@@ -369,7 +369,11 @@ impl PlanetaryFile {
             // would tie it to ground, which no planetary has (issue 13 item 9:
             // it was accepted and ignored).
             for (name, v, unit) in [
-                ("torsional_stiffness", s.planet.torsional_stiffness, "N·m/rad"),
+                (
+                    "torsional_stiffness",
+                    s.planet.torsional_stiffness,
+                    "N·m/rad",
+                ),
                 ("torsional_damping", s.planet.torsional_damping, "N·m·s/rad"),
             ] {
                 c.require(
@@ -442,7 +446,7 @@ impl PlanetaryFile {
                             zs + zr
                         ),
                     );
-                    if n >= 2 && s.module_mm > 0.0 && s.module_mm.is_finite() {
+                    if n >= 2 && (0.01..=1000.0).contains(&s.module_mm) {
                         let rc = s.module_mm * zsum / 4.0;
                         let tip = s.module_mm * (zp as f64 + 2.0);
                         let gap = 2.0 * rc * (std::f64::consts::PI / n as f64).sin();
@@ -858,7 +862,10 @@ mod tests {
             (s.sun_teeth, s.planet_teeth, s.ring_teeth, s.planets) = (24, 36, 96, Some(7));
         }));
         assert!(m.contains("stage[0].planets = 7"), "{m}");
-        assert!(m.contains("a divisor of sun_teeth + ring_teeth = 120"), "{m}");
+        assert!(
+            m.contains("a divisor of sun_teeth + ring_teeth = 120"),
+            "{m}"
+        );
         // Explicit angles: multiples of 360°/(z_s + z_r) = 360°/111 for stage 1.
         let step = 360.0 / 111.0;
         reducer_with(|f| f.stage[0].planet_angles_deg = Some(vec![0.0, 37.0 * step, 75.0 * step]))
@@ -881,7 +888,9 @@ mod tests {
 
     #[test]
     fn planet_torsional_support_and_a_free_held_member_are_rejected() {
-        let m = message(reducer_with(|f| f.stage[0].planet.torsional_stiffness = 1e6));
+        let m = message(reducer_with(|f| {
+            f.stage[0].planet.torsional_stiffness = 1e6
+        }));
         assert!(m.contains("stage[0].planet.torsional_stiffness"), "{m}");
         let m = message(reducer_with(|f| f.stage[1].ring.torsional_stiffness = 0.0));
         assert!(m.contains("stage[1].ring.torsional_stiffness = 0"), "{m}");
@@ -893,8 +902,13 @@ mod tests {
         let p = reducer_with(|f| f.stage[0].ring_mesh.pressure_angle_deg = Some(22.5)).unwrap();
         assert_eq!(p.stages[0].ring_mesh.pressure_angle, 22.5f64.to_radians());
         assert_eq!(p.stages[0].sun_mesh.pressure_angle, 20f64.to_radians());
-        let m = message(reducer_with(|f| f.stage[0].sun_mesh.pressure_angle_deg = Some(70.0)));
-        assert!(m.contains("stage[0].sun_mesh.pressure_angle_deg = 70 deg"), "{m}");
+        let m = message(reducer_with(|f| {
+            f.stage[0].sun_mesh.pressure_angle_deg = Some(70.0)
+        }));
+        assert!(
+            m.contains("stage[0].sun_mesh.pressure_angle_deg = 70 deg"),
+            "{m}"
+        );
     }
 
     #[test]
@@ -913,7 +927,10 @@ mod tests {
         close(f[0].ring_fault_hz, 3.0 * fc);
         // Planet spin relative to the carrier: (z_s/z_p)(f_s − f_c).
         close(f[0].planet_fault_hz, 19.0 / 36.0 * (fs - fc));
-        close(f[0].planet_fault_both_flanks_hz, 2.0 * 19.0 / 36.0 * (fs - fc));
+        close(
+            f[0].planet_fault_both_flanks_hz,
+            2.0 * 19.0 / 36.0 * (fs - fc),
+        );
         // Stage 2's sun turns with carrier 1.
         let fc2 = fc * 20.0 / 78.0;
         close(f[1].sun_fault_hz, 3.0 * (fc - fc2));

@@ -14,6 +14,6 @@ mod nonlinear;
 mod planetary;
 mod reference;
 mod roller_screw;
-mod streaming;
 mod stft;
+mod streaming;
 mod study;
