@@ -56,7 +56,7 @@ pub use self::spectrum::{
 };
 pub use self::stats::{
     last_window, order_table, point_sample, rms_envelope, series_stats, to_db, OrderPeak,
-    SeriesStats,
+    SeriesStats, SteadyWindow,
 };
 pub use self::stft::{stft, Stft};
 pub use self::welch::{welch_psd, Psd, MIN_SEGMENT_LEN};

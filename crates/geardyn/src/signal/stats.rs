@@ -137,6 +137,97 @@ pub fn last_window(x: &[f64], width: f64) -> usize {
     }
 }
 
+/// Steady-window statistics of chosen columns of a sample stream,
+/// accumulated sample by sample so that a streamed run holds no series
+/// (issue 14 item 6):
+/// ```text
+/// mean_j = Σ x_kj / n,   rms_ac_j = √( Σ (x_kj − K_j)² / n − (Σ (x_kj − K_j) / n)² )
+/// ```
+/// over the samples with `t_k ≥ from`, with the shift `K_j` the window's
+/// first sample of column `j` (so that the one-pass variance does not
+/// cancel: `|mean − K|` is of the order of the AC amplitude, not of the
+/// mean), and the range `min_j`, `max_j`. Sized once; [`SteadyWindow::add`]
+/// allocates nothing.
+#[derive(Debug, Clone)]
+pub struct SteadyWindow {
+    from: f64,
+    columns: Vec<usize>,
+    n: usize,
+    shift: Vec<f64>,
+    sum: Vec<f64>,
+    shifted: Vec<f64>,
+    shifted_sq: Vec<f64>,
+    min: Vec<f64>,
+    max: Vec<f64>,
+}
+
+impl SteadyWindow {
+    /// Statistics of the sample columns `columns` (indices into the slice
+    /// given to [`SteadyWindow::add`]) over `t ≥ from` [s].
+    pub fn over(columns: Vec<usize>, from: f64) -> Self {
+        let w = columns.len();
+        SteadyWindow {
+            from,
+            columns,
+            n: 0,
+            shift: vec![0.0; w],
+            sum: vec![0.0; w],
+            shifted: vec![0.0; w],
+            shifted_sq: vec![0.0; w],
+            min: vec![f64::INFINITY; w],
+            max: vec![f64::NEG_INFINITY; w],
+        }
+    }
+
+    /// Statistics of the first `width` columns over `t ≥ from` [s].
+    pub fn new(width: usize, from: f64) -> Self {
+        Self::over((0..width).collect(), from)
+    }
+
+    /// Adds the sample `outputs` at time `t` [s] (ignored before the window).
+    #[inline]
+    pub fn add(&mut self, t: f64, outputs: &[f64]) {
+        if t < self.from {
+            return;
+        }
+        let first = self.n == 0;
+        self.n += 1;
+        for (j, &c) in self.columns.iter().enumerate() {
+            let x = outputs[c];
+            if first {
+                self.shift[j] = x;
+            }
+            let y = x - self.shift[j];
+            self.sum[j] += x;
+            self.shifted[j] += y;
+            self.shifted_sq[j] += y * y;
+            self.min[j] = self.min[j].min(x);
+            self.max[j] = self.max[j].max(x);
+        }
+    }
+
+    /// Samples in the window so far.
+    pub fn count(&self) -> usize {
+        self.n
+    }
+
+    /// Column `j`'s statistics (`j` indexes the chosen columns); NaN for an
+    /// empty window.
+    pub fn stats(&self, j: usize) -> SeriesStats {
+        if self.n == 0 {
+            return series_stats(&[]);
+        }
+        let n = self.n as f64;
+        let m = self.shifted[j] / n;
+        SeriesStats {
+            min: self.min[j],
+            max: self.max[j],
+            mean: self.sum[j] / n,
+            rms_ac: (self.shifted_sq[j] / n - m * m).max(0.0).sqrt(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

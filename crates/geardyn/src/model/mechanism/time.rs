@@ -3,7 +3,7 @@ use super::MechanismFile;
 use crate::integrate::{
     solve, DormandPrince, Method, Monitor, Monitored, Observer, Recorder, Span, Stats,
 };
-use crate::signal::{series_stats, SeriesStats};
+use crate::signal::{SeriesStats, SteadyWindow};
 use crate::system::assembly::OperatingPoint;
 use crate::system::StructuralSystem;
 use crate::table::{Table, Tables};
@@ -45,77 +45,6 @@ pub struct MechanismTime {
 impl Tables for MechanismTime {
     fn tables(&self) -> Vec<(String, Table)> {
         vec![("time".into(), self.series.clone())]
-    }
-}
-
-/// The steady-window statistics of every output, accumulated sample by
-/// sample so that a streamed run holds no series (issue 14 item 6):
-/// ```text
-/// mean_j = Σ x_kj / n,   rms_ac_j = √( Σ (x_kj − K_j)² / n − (Σ (x_kj − K_j) / n)² )
-/// ```
-/// over the samples with `t_k ≥ steady_from_s`, with the shift `K_j` the
-/// window's first sample of output `j` (so that the one-pass variance does
-/// not cancel), and the range `min_j`, `max_j`. Sized once; `add` allocates
-/// nothing.
-#[derive(Debug, Clone)]
-struct SteadyWindow {
-    from: f64,
-    n: usize,
-    shift: Vec<f64>,
-    sum: Vec<f64>,
-    shifted: Vec<f64>,
-    shifted_sq: Vec<f64>,
-    min: Vec<f64>,
-    max: Vec<f64>,
-}
-
-impl SteadyWindow {
-    fn new(width: usize, from: f64) -> Self {
-        SteadyWindow {
-            from,
-            n: 0,
-            shift: vec![0.0; width],
-            sum: vec![0.0; width],
-            shifted: vec![0.0; width],
-            shifted_sq: vec![0.0; width],
-            min: vec![f64::INFINITY; width],
-            max: vec![f64::NEG_INFINITY; width],
-        }
-    }
-
-    fn add(&mut self, t: f64, outputs: &[f64]) {
-        if t < self.from - 1e-12 {
-            return;
-        }
-        if self.n == 0 {
-            for (k, x) in self.shift.iter_mut().zip(outputs) {
-                *k = *x;
-            }
-        }
-        self.n += 1;
-        for (j, &x) in outputs.iter().enumerate().take(self.sum.len()) {
-            let y = x - self.shift[j];
-            self.sum[j] += x;
-            self.shifted[j] += y;
-            self.shifted_sq[j] += y * y;
-            self.min[j] = self.min[j].min(x);
-            self.max[j] = self.max[j].max(x);
-        }
-    }
-
-    /// Output `j`'s statistics; NaN for an empty window.
-    fn stats(&self, j: usize) -> SeriesStats {
-        if self.n == 0 {
-            return series_stats(&[]);
-        }
-        let n = self.n as f64;
-        let m = self.shifted[j] / n;
-        SeriesStats {
-            min: self.min[j],
-            max: self.max[j],
-            mean: self.sum[j] / n,
-            rms_ac: (self.shifted_sq[j] / n - m * m).max(0.0).sqrt(),
-        }
     }
 }
 
@@ -209,7 +138,8 @@ pub fn time_streamed(
     let span = Span::new(0.0, run.duration_s, 1.0 / run.sample_rate_hz);
     let names = a.output_names();
     let mut tee = Tee {
-        steady: SteadyWindow::new(names.len(), run.steady_from_s),
+        // (1e-12 s of slack: a sample at the window's start counts.)
+        steady: SteadyWindow::new(names.len(), run.steady_from_s - 1e-12),
         sink,
     };
     let outcome = {

@@ -4,7 +4,8 @@
 use super::SpurPair;
 use crate::integrate::{solve, Method, Monitor, Monitored, Observer, Recorder, Span, Stats};
 use crate::signal::{
-    amplitude_spectrum, dominant_peak, find_peaks, order_table, OrderPeak, Peak, Spectrum, Window,
+    amplitude_spectrum, dominant_peak, find_peaks, order_table, OrderPeak, Peak, Spectrum,
+    SteadyWindow, Window,
 };
 use crate::system::StructuralSystem;
 use crate::table::{columns, Table, Tables};
@@ -125,94 +126,25 @@ impl Tables for TimeResponse {
     }
 }
 
-/// The steady-window statistics of the time response, accumulated sample
-/// by sample so that a streamed run holds no series (issue 14 item 6):
-/// ```text
-/// mean = Σ x_k / n,   rms_ac = √( Σ (x_k − K)² / n − (Σ (x_k − K) / n)² )
-/// ```
-/// over the samples with `t_k ≥ steady_state_from`, with the shift `K` the
-/// window's first DTE sample (so the one-pass variance does not cancel:
-/// `|mean − K|` is of the order of the AC amplitude, not of the mean).
-#[derive(Debug, Clone)]
-struct SteadyWindow {
-    from: f64,
-    columns: [usize; 3],
-    n: usize,
-    sum: f64,
-    shift: f64,
-    shifted: f64,
-    shifted_sq: f64,
-    min: f64,
-    max: f64,
-    force_max: f64,
-    force_min: f64,
-    apart: usize,
-}
-
-impl SteadyWindow {
-    fn new(names: &[String], from: f64) -> Self {
-        let at = |n: &str| names.iter().position(|x| x == n).unwrap_or(0);
-        SteadyWindow {
-            from,
-            columns: [at("dte"), at("mesh_force"), at("contact")],
-            n: 0,
-            sum: 0.0,
-            shift: 0.0,
-            shifted: 0.0,
-            shifted_sq: 0.0,
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-            force_max: f64::NEG_INFINITY,
-            force_min: f64::INFINITY,
-            apart: 0,
-        }
-    }
-
-    fn add(&mut self, t: f64, outputs: &[f64]) {
-        if t < self.from {
-            return;
-        }
-        let [d, f, c] = self.columns;
-        let (x, force, contact) = (outputs[d], outputs[f], outputs[c]);
-        if self.n == 0 {
-            self.shift = x;
-        }
-        self.n += 1;
-        self.sum += x;
-        let y = x - self.shift;
-        self.shifted += y;
-        self.shifted_sq += y * y;
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
-        self.force_max = self.force_max.max(force);
-        self.force_min = self.force_min.min(force);
-        if contact <= 0.0 {
-            self.apart += 1;
-        }
-    }
-
-    /// `(mean, rms_ac)`; NaN for an empty window.
-    fn moments(&self) -> (f64, f64) {
-        if self.n == 0 {
-            return (f64::NAN, f64::NAN);
-        }
-        let n = self.n as f64;
-        let m = self.shifted / n;
-        (self.sum / n, (self.shifted_sq / n - m * m).max(0.0).sqrt())
-    }
-}
-
 /// Forwards each sample to a sink and to the steady-window statistics.
+/// The steady window holds the DTE (column 0) and the mesh force (column 1)
+/// of [`SteadyWindow`]; `apart` counts its samples out of contact.
 struct Tee<'a> {
     sink: &'a mut dyn Observer,
     steady: SteadyWindow,
+    contact: usize,
+    apart: usize,
     samples: usize,
 }
 
 impl Observer for Tee<'_> {
     fn observe(&mut self, t: f64, outputs: &[f64]) {
         self.samples += 1;
+        let before = self.steady.count();
         self.steady.add(t, outputs);
+        if self.steady.count() > before && outputs[self.contact] <= 0.0 {
+            self.apart += 1;
+        }
         self.sink.observe(t, outputs);
     }
     fn cancelled(&self) -> bool {
@@ -260,8 +192,15 @@ pub fn time_streamed(
     let [q0, v0] = settings
         .initial_state
         .unwrap_or([model.static_deflection(), 0.0]);
+    let names = model.output_names();
+    let at = |n: &str| names.iter().position(|x| x == n).unwrap_or(0);
     let mut tee = Tee {
-        steady: SteadyWindow::new(&model.output_names(), settings.steady_state_from),
+        steady: SteadyWindow::over(
+            vec![at("dte"), at("mesh_force")],
+            settings.steady_state_from,
+        ),
+        contact: at("contact"),
+        apart: 0,
         sink,
         samples: 0,
     };
@@ -280,8 +219,7 @@ pub fn time_streamed(
             samples: Box::new(Table::new()),
         });
     }
-    let w = &tee.steady;
-    let (mean, rms_ac) = w.moments();
+    let (dte, force) = (tee.steady.stats(0), tee.steady.stats(1));
     Ok(TimeResponse {
         natural_frequency_hz: model.natural_frequency() / TAU,
         mesh_frequency_hz: model.mesh_frequency / TAU,
@@ -289,13 +227,13 @@ pub fn time_streamed(
         static_deflection: model.static_deflection(),
         steady_state_from: settings.steady_state_from,
         method: settings.method.name(),
-        dte_mean: mean,
-        dte_rms_ac: rms_ac,
-        dte_peak_to_peak: w.max - w.min,
-        mesh_force_max: w.force_max,
-        mesh_force_min: w.force_min,
-        dynamic_factor: w.force_max / model.mean_force,
-        contact_loss_fraction: w.apart as f64 / w.n.max(1) as f64,
+        dte_mean: dte.mean,
+        dte_rms_ac: dte.rms_ac,
+        dte_peak_to_peak: dte.max - dte.min,
+        mesh_force_max: force.max,
+        mesh_force_min: force.min,
+        dynamic_factor: force.max / model.mean_force,
+        contact_loss_fraction: tee.apart as f64 / tee.steady.count().max(1) as f64,
         samples: tee.samples,
         stats: outcome.stats,
         inputs: None,
